@@ -65,7 +65,7 @@ class Config:
     cg_demo_steps: int = 500
     mpi_steps_demo: int = 10000
     mpi_steps_bed: int = 1000
-    mpi_reps: int = 3
+    mpi_reps: int = 5
     tune_steps: int = 5000
     tune_reps: int = 3
     full_relax: int = 2000
@@ -187,19 +187,28 @@ def group_mpi(cfg: Config, cache: Path, work: Path, rows: list, raw: dict) -> No
         b = {**base, "model": "lsd", "wet": 0, "nsteps": nsteps, "pgrid": grid}
         variants = [Variant("np1", script, {**b, "pgrid": "1 1 1"}, 1), Variant("np2", script, b, 2),
                     Variant("np2_alt", script, {**b, "pgrid": alt}, 2)]
+        grids = {"np1": "1 1 1", "np2": grid, "np2_alt": alt}
+        if scene == "demo":
+            # static balance: the box re-centred on the work median moves the 2-slab cut there
+            shifted = cache / f"{Path(str(base['state'])).stem}_shifted.data"
+            xm = scaling.shifted_box_state(Path(str(base["state"])), shifted)
+            variants.append(Variant("np2_shifted_box", script, {**b, "state": shifted}, 2))
+            grids["np2_shifted_box"] = f"{grid}, cut at x = {xm * 1000:.1f} mm"
+            variants.append(Variant("np2_balanced", script, {**b, "balance": 1}, 2))
+            grids["np2_balanced"] = f"{grid}, fix balance/slab 1000 1.05"
         series = interleave(variants, cfg.mpi_reps, work / "mpi" / scene, desc=f"mpi {scene}")
         raw[f"mpi/{scene}"] = as_dict(series)
         for name, s in series.items():
             if s.ok:
                 sm = s.summary()
                 parts = sm["parts_median"]
-                g = {"np1": "1 1 1", "np2": grid, "np2_alt": alt}[name]
+                g = grids[name]
                 rows.append(report.row("mpi", scene, f"{name} loop time (min)", sm["loop_min"], "s",
                                        f"grid '{g}', atoms max/ave {s.imbalance:.2f}, median {sm['loop_median']:.4g} s; comm "
                                        f"{parts.get('Comm', 0):.3g} s, pair {parts.get('Pair', 0):.3g} s"))
             else:
                 rows.append(report.row("mpi", scene, f"{name} loop time", None, "s", f"failed: {s.error}"))
-        for two in ("np2", "np2_alt"):
+        for two in [v.name for v in variants[1:]]:
             r = ratio(series["np1"], series[two])
             if "error" not in r:
                 rows.append(report.row("mpi", scene, f"speedup 1 -> 2 ranks ({two})", r["paired_median"], "x",
@@ -228,11 +237,14 @@ def group_mpiwork(cfg: Config, cache: Path, work: Path, rows: list, raw: dict) -
             runs["np2_shifted_box"] = callgrind.count_ranks(
                 script, {**b, "pgrid": grid, "state": shifted}, work / "mpiwork" / scene / "np2s", 2)
             runs["np2_shifted_box"]["cut_x"] = xm
+            runs["np2_balanced"] = callgrind.count_ranks(
+                script, {**b, "pgrid": grid, "balance": 1}, work / "mpiwork" / scene / "np2b", 2)
         raw[f"mpiwork/{scene}"] = {"np1": one, **runs}
         for name, two in runs.items():
             ranks = ", ".join(f"rank {k}: work {r['work']:.3e}, MPI {r['mpi']:.3e}"
                               for k, r in enumerate(two["ranks"]))
-            where = f"cut at x = {two['cut_x'] * 1000:.1f} mm" if "cut_x" in two else "cut at the box centre"
+            where = (f"cut at x = {two['cut_x'] * 1000:.1f} mm" if "cut_x" in two else
+                     "fix balance/slab" if name == "np2_balanced" else "cut at the box centre")
             rows.append(report.row("mpiwork", scene, f"ideal speedup 1 -> 2 ranks ({name})", w1 / two["work_max"],
                                    "x", f"grid '{grid}', {where}, {two['steps']} steps; 1 rank {w1:.3e} Ir; {ranks}"))
             rows.append(report.row("mpiwork", scene, f"parallel overhead ({name}: work 2 ranks / 1 rank)",

@@ -7,6 +7,7 @@ rotation period T = 60 s sqrt(D / 0.5 m) (Froude number of the seed kept).
 from __future__ import annotations
 
 import math
+import re
 
 import numpy as np
 import pytest
@@ -149,3 +150,34 @@ def test_wet_bridges(wet_run):
         assert n_pair_bridges > 0
         wall_bridges = counts.sum() - 2 * n_pair_bridges
         assert 0 <= wall_bridges <= 3 * len(counts)
+
+
+_BALANCE = re.compile(r"balance/slab: (\d+) slabs along x, first cut at (\S+) m, "
+                      r"work imbalance \(max/mean\) (\S+) -> (\S+)")
+
+
+def test_slab_balance_cuts_at_the_work_median(drum_run):
+    """fix balance/slab (cases/drum_common.in) on the 2 ranks of the test runs: the work on the
+    two sides of its last reported cut, recomputed here from the t = 0 particle and mesh dumps
+    (1 per particle, 0.35 per mesh facet at its centre: the fix's default costs), is within its
+    threshold, where two equal slabs are far off at the segregated start; and the particles per
+    rank at the end of the run are even."""
+    lines = _BALANCE.findall(drum_run.output)
+    assert lines, "no balance/slab report in the log"
+    n_slabs, cut, before, after = lines[-1]   # the setup of the rotation run
+    assert int(n_slabs) == 2
+    assert float(after) <= 1.05 + 1e-9       # balance_thresh of the cases
+    first = _particle_frames(drum_run)[0]
+    assert first.step == 0
+    _, tri = do.read_mesh_vtk(do.frames(drum_run.rundir, "mesh")[0])
+    x = np.concatenate([first.col("x"), tri[:, :, 0].mean(axis=1)])
+    w = np.concatenate([np.ones(len(first.col("x"))), np.full(len(tri), 0.35)])
+    left, right = w[x < float(cut)].sum(), w[x >= float(cut)].sum()
+    # the fix's claim, recomputed: the work on the two sides of its cut (1 % for the binning)
+    assert max(left, right) / (0.5 * (left + right)) <= 1.05 + 0.01
+    # equal slabs (cut at the box centre x = 0) would be far off at the segregated start
+    xp = first.col("x")
+    assert np.count_nonzero(xp < 0.0) / (0.5 * len(xp)) > 1.5
+    nlocal = re.findall(r"Nlocal:\s+(\S+) ave (\S+) max (\S+) min", drum_run.output)
+    ave, mx, _ = map(float, nlocal[-1])
+    assert mx / ave < 1.25

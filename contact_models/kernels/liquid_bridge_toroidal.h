@@ -246,14 +246,23 @@ inline double static_force(const BridgeParams& p, const ArcGeometry& g)
 //   F_v = (3/2) pi mu v_n rho2^4 / ( d_c [d_c + rho2^2 (r1 + r2)/(2 r1 r2)]^2 ),
 //   d_c = max(d, d_min). For rho2^2 >> d R* it tends to 6 pi mu R*^2 v_n / d_c,
 //   R* = r1 r2/(r1 + r2) (Reynolds lubrication).
-inline double viscous_force(const BridgeParams& p, double rho2, double d, double v_n)
+// (r1 + r2) / (2 r1 r2) = (1/r1 + k2) / 2 [1/m] of the viscous force (k2 = 1/r2, 0 = plane).
+inline double half_inverse_reduced_radius(double r1, double k2) { return 0.5 * (1.0 / r1 + k2); }
+
+// The same with the geometry factor inv2R = half_inverse_reduced_radius(r1, k2) given (the
+// adapter keeps it per type pair), mu [Pa s], d_min [m].
+inline double viscous_force(double mu, double d_min, double inv2R, double rho2, double d, double v_n)
 {
-    if (p.mu == 0.0 || !(rho2 > 0.0)) return 0.0;
-    const double dc = d > p.d_min ? d : p.d_min;
-    const double inv2R = 0.5 * (1.0 / p.r1 + p.k2);          // (r1 + r2)/(2 r1 r2)
+    if (mu == 0.0 || !(rho2 > 0.0)) return 0.0;
+    const double dc = d > d_min ? d : d_min;
     const double r2sq = rho2 * rho2;
     const double den = dc + r2sq * inv2R;
-    return 1.5 * kPi * p.mu * v_n * r2sq * r2sq / (dc * den * den);
+    return 1.5 * kPi * mu * v_n * r2sq * r2sq / (dc * den * den);
+}
+
+inline double viscous_force(const BridgeParams& p, double rho2, double d, double v_n)
+{
+    return viscous_force(p.mu, p.d_min, half_inverse_reduced_radius(p.r1, p.k2), rho2, d, v_n);
 }
 
 // Dashpot coefficient of the viscous term at d <= d_min for a large neck:

@@ -93,7 +93,8 @@ public:
   CohesionModel(LAMMPS *lmp, IContactHistorySetup *hsetup, class ContactModelBase *cmb)
     : CohesionModelBase(lmp, hsetup, cmb),
       is_wall_(cmb->is_wall()), volume_fixed_(false), ntypes_(0), gamma_(0.0), mu_(0.0),
-      dmin_(0.0), content_(0.0), volume_(0.0), range_factor_(1.0), count_(NULL), off_(false)
+      dmin_(0.0), content_(0.0), volume_(0.0), range_factor_(1.0), count_(NULL), off_(false),
+      pass_step_(0), pass_count_all_j_(false), pass_nlocal_(0)
   {
     static const char *names[H_N] = {"lb_state", "lb_beta", "lb_slope", "lb_volume", "lb_drupt",
                                      "lb_fstatic", "lb_fviscous", "lb_step", "lb_gap", "lb_rho2"};
@@ -256,8 +257,14 @@ public:
         "liquidBridgeCount", "property/atom", "scalar", 0, 0, caller, false));
   }
 
+  // Called by the pair style before its loop over neighbour pairs (fix wall/gran does not call
+  // it, so the wall instance reads the step and the counts live): the step and the bridge-count
+  // bookkeeping values are fixed for the whole pass.
   void beginPass(SurfacesIntersectData &sidata, ForceData &, ForceData &)
   {
+    pass_step_ = update->ntimestep;
+    pass_count_all_j_ = force->newton_pair != 0;
+    pass_nlocal_ = atom->nlocal;
     if (count_ && sidata.computeflag) {
       double *c = count_->vector_atom;
       const int n = atom->nlocal + atom->nghost;
@@ -309,9 +316,11 @@ public:
   }
 
 private:
+  bigint step_now() const { return is_wall_ ? update->ntimestep : pass_step_; }
+
   bool stale(const double *h) const
   {
-    return update->ntimestep - static_cast<bigint>(h[H_STEP]) > 1;
+    return step_now() - static_cast<bigint>(h[H_STEP]) > 1;
   }
 
   void brk(double *h) const
@@ -347,57 +356,63 @@ private:
   }
 
   template<class Data>
-  inline void apply(Data &data, double *h, double radi, double radj, double d, double vn,
+  __attribute__((always_inline)) inline void apply(Data &data, double *h, double radi, double radj, double d, double vn,
                     double enx, double eny, double enz, ForceData &i_forces, ForceData &j_forces)
   {
-    const TypePair &c = coeff_[data.itype * (ntypes_ + 1) + data.jtype];
-    wetdem::liquid_bridge::BridgeParams p;
-    if (data.is_wall) {
-      p.r1 = radi;
-      p.k2 = 0.0;                       // sphere-plane limit
-      p.r2 = 0.0;
-    } else {
-      p.r1 = radi < radj ? radi : radj; // kernel convention: sphere 1 = the smaller one
-      p.r2 = radi < radj ? radj : radi;
-      p.k2 = 1.0 / p.r2;
-    }
-    p.theta = c.theta; p.cos_t = c.cos_t; p.sin_t = c.sin_t;
-    p.gamma = gamma_; p.mu = mu_; p.d_min = dmin_;
-    double fs, rho2;
+    const bool wall = data.is_wall;
+    const double r1 = wall ? radi : (radi < radj ? radi : radj);   // kernel: sphere 1 = smaller
+    const double r2 = wall ? 0.0 : (radi < radj ? radj : radi);     // 0 = plane
     const int ti = table_index_.empty() ? -1 : table_index_[data.itype * (ntypes_ + 1) + data.jtype];
-    if (d == h[H_GAP]) {
-      // same gap as last step (a bridge in contact): same geometry, no solve
-      fs = h[H_FSTATIC];
-      rho2 = h[H_RHO2];
-    } else if (ti >= 0 && tables_[ti].r1 == p.r1 && tables_[ti].r2 == (data.is_wall ? 0.0 : p.r2)) {
+    double fs, rho2, inv2R;
+    if (ti >= 0 && tables_[ti].r1 == r1 && tables_[ti].r2 == r2) {
       // the per-type-pair table of this pair of radii (built at setup)
-      wetdem::liquid_bridge::table_lookup(tables_[ti], d, fs, rho2);
-      h[H_FSTATIC] = fs;
-      h[H_RHO2] = rho2;
-      h[H_GAP] = d;
+      inv2R = table_inv2R_[ti];
+      if (d == h[H_GAP]) {
+        // same gap as last step (a bridge in contact): same geometry, nothing to look up
+        fs = h[H_FSTATIC];
+        rho2 = h[H_RHO2];
+      } else {
+        wetdem::liquid_bridge::table_lookup(tables_[ti], d, fs, rho2);
+        h[H_FSTATIC] = fs;
+        h[H_RHO2] = rho2;
+        h[H_GAP] = d;
+      }
     } else {
-      wetdem::liquid_bridge::WarmStart w = {h[H_BETA], h[H_SLOPE], -1.0, 0.0};
-      const wetdem::liquid_bridge::BridgeState s =
-          wetdem::liquid_bridge::solve_bridge(p, d, h[H_VOLUME], h[H_DRUPT], w);
-      fs = s.F_static;
-      rho2 = s.geo.y_star;
-      h[H_BETA] = w.beta1;
-      h[H_SLOPE] = w.slope;
-      h[H_FSTATIC] = fs;
-      h[H_RHO2] = rho2;
-      h[H_GAP] = d;
+      const TypePair &c = coeff_[data.itype * (ntypes_ + 1) + data.jtype];
+      wetdem::liquid_bridge::BridgeParams p;
+      p.r1 = r1;
+      p.r2 = r2;
+      p.k2 = wall ? 0.0 : 1.0 / r2;     // sphere-plane limit k2 = 0
+      p.theta = c.theta; p.cos_t = c.cos_t; p.sin_t = c.sin_t;
+      p.gamma = gamma_; p.mu = mu_; p.d_min = dmin_;
+      inv2R = wetdem::liquid_bridge::half_inverse_reduced_radius(p.r1, p.k2);
+      if (d == h[H_GAP]) {
+        fs = h[H_FSTATIC];
+        rho2 = h[H_RHO2];
+      } else {
+        wetdem::liquid_bridge::WarmStart w = {h[H_BETA], h[H_SLOPE], -1.0, 0.0};
+        const wetdem::liquid_bridge::BridgeState s =
+            wetdem::liquid_bridge::solve_bridge(p, d, h[H_VOLUME], h[H_DRUPT], w);
+        fs = s.F_static;
+        rho2 = s.geo.y_star;
+        h[H_BETA] = w.beta1;
+        h[H_SLOPE] = w.slope;
+        h[H_FSTATIC] = fs;
+        h[H_RHO2] = rho2;
+        h[H_GAP] = d;
+      }
     }
-    const double fv = wetdem::liquid_bridge::viscous_force(p, rho2, d, vn);
+    const double fv = wetdem::liquid_bridge::viscous_force(mu_, dmin_, inv2R, rho2, d, vn);
     h[H_FVISC] = fv;
-    h[H_STEP] = static_cast<double>(update->ntimestep);
+    h[H_STEP] = static_cast<double>(step_now());
     if (data.contact_flags) *data.contact_flags |= CONTACT_COHESION_MODEL;
 
     // attractive positive: the force on i points from i towards j, i.e. along -en
-    const double f = (fs + fv) * (data.is_wall ? data.area_ratio : 1.0);
+    const double f = (fs + fv) * (wall ? data.area_ratio : 1.0);
     i_forces.delta_F[0] -= f * enx;
     i_forces.delta_F[1] -= f * eny;
     i_forces.delta_F[2] -= f * enz;
-    if (!data.is_wall) {
+    if (!wall) {
       j_forces.delta_F[0] += f * enx;
       j_forces.delta_F[1] += f * eny;
       j_forces.delta_F[2] += f * enz;
@@ -405,7 +420,7 @@ private:
     if (count_ && data.computeflag) {
       double *cnt = count_->vector_atom;
       cnt[data.i] += 1.0;
-      if (!data.is_wall && (force->newton_pair || data.j < atom->nlocal)) cnt[data.j] += 1.0;
+      if (!wall && (pass_count_all_j_ || data.j < pass_nlocal_)) cnt[data.j] += 1.0;
     }
   }
 
@@ -424,6 +439,7 @@ private:
   void build_tables(const char *caller, bool have_atoms)
   {
     tables_.clear();
+    table_inv2R_.clear();
     table_index_.assign((ntypes_ + 1) * (ntypes_ + 1), -1);
     if (off_ || !have_atoms) return;
     std::vector<double> rmin(ntypes_ + 1, 1e300), rmax(ntypes_ + 1, -1e300), gmin(ntypes_ + 1), gmax(ntypes_ + 1);
@@ -462,6 +478,8 @@ private:
           continue;
         }
         const int idx = static_cast<int>(tables_.size()) - 1;
+        table_inv2R_.push_back(wetdem::liquid_bridge::half_inverse_reduced_radius(
+            tables_.back().r1, tables_.back().r2 > 0.0 ? 1.0 / tables_.back().r2 : 0.0));
         table_index_[i * (ntypes_ + 1) + j] = idx;
         if (!is_wall_) table_index_[j * (ntypes_ + 1) + i] = idx;
         ++n_built;
@@ -528,6 +546,10 @@ private:
   std::vector<TypePair> coeff_;
   std::vector<wetdem::liquid_bridge::BridgeTable> tables_;
   std::vector<int> table_index_;      // (ntypes+1)^2 -> index into tables_, -1: solve
+  bigint pass_step_;                  // values of the current pair pass (beginPass)
+  bool pass_count_all_j_;
+  int pass_nlocal_;
+  std::vector<double> table_inv2R_;   // per table: (r1 + r2) / (2 r1 r2) of its radii [1/m]
   FixPropertyAtom *count_;
   bool off_;
 };

@@ -4,6 +4,7 @@ conservation laws. Every scene runs for a fraction of a second to a few seconds.
 from __future__ import annotations
 
 import math
+import re
 from pathlib import Path
 
 import numpy as np
@@ -245,6 +246,28 @@ def test_bed_gives_the_same_contacts_and_kinetic_energy_on_one_and_two_mpi_ranks
     assert nc1 > 500   # the bed has formed: hundreds of contacts
     assert nc1 == nc2
     assert ke2 == pytest.approx(ke1, rel=1e-9)
+
+
+def test_slab_balancing_keeps_the_bed_identical_to_one_rank(tmp_path):
+    # The same bed with the beads only in the left half (x < 14.3 mm of 28.6 mm, periodic in x)
+    # on 2 ranks with fix balance/slab re-cutting every 200 steps (threshold 1.0: it moves at
+    # every re-balancing): the cut goes to the beads' median, about a quarter of the box, and the
+    # beads that cross it change rank while in contact. Moving sub-domains must not change the
+    # physics: same contact count and kinetic energy as one rank (where the fix does nothing),
+    # to the tolerance argued in the test above.
+    res, outs = [], []
+    for n in (1, 2):
+        outs.append(run_scene("bed.in", dict(model=1, nsettle=BED_SETTLE, nrun=BED_RUN, fillx=0.0143,
+                                             balance=1, out=f"bal{n}.txt"), tmp_path, nprocs=n))
+        res.append(load(tmp_path / f"bal{n}.txt")[0])
+    (step1, nc1, ke1), (step2, nc2, ke2) = res
+    assert step1 == step2 == BED_SETTLE + BED_RUN
+    assert nc1 > 250
+    assert nc1 == nc2
+    assert ke2 == pytest.approx(ke1, rel=1e-9)
+    assert "balance/slab" not in outs[0]   # one rank: nothing to balance
+    cuts = [float(c) for c in re.findall(r"first cut at (\S+) m", outs[1])]
+    assert cuts and 0.004 < cuts[-1] < 0.0105   # near the median 7.2 mm, far from 14.3 mm
 
 
 def test_small_static_pile_does_not_creep_over_a_million_steps(tmp_path):

@@ -329,9 +329,12 @@ def _paper_scaling(state: Path, t1: float | None, dt_case: float, rows: list, ra
     x, r, box = scaling.read_state(state)
     # the seed's start (flat, small left / large right) and a mixed bed inclined by a dynamic
     # angle of repose of 30 deg (the rotating state)
-    for label, mixed, tilt in (("seed start, segregated, flat", False, 0.0),
-                               ("mixed bed, inclined 30 deg", True, 30.0)):
-        est = scaling.estimate(x, r, box, PAPER_GRIDS, c_ghost=C_GHOST, mixed=mixed, tilt_deg=tilt)
+    for label, mixed, tilt, bal in (("seed start, segregated, flat", False, 0.0, False),
+                                    ("mixed bed, inclined 30 deg", True, 30.0, False),
+                                    ("seed start, fix balance/slab", False, 0.0, True),
+                                    ("mixed bed, inclined 30 deg, fix balance/slab", True, 30.0, True)):
+        est = scaling.estimate(x, r, box, PAPER_GRIDS, c_ghost=C_GHOST, mixed=mixed, tilt_deg=tilt,
+                               balanced=bal)
         raw[f"scaling/paper/{label}"] = [e.__dict__ for e in est]
         for e in est:
             hours = (t1 * SEED_T / dt_case / (e.ranks * e.efficiency) / 3600.0) if t1 else None

@@ -53,9 +53,11 @@ def read_state(path: Path) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
 
 def estimate(x: np.ndarray, r: np.ndarray, box: np.ndarray, grids: list[tuple[int, int, int]],
              skin: float = 0.0005, tilt_deg: float = 30.0, c_ghost: float = 0.3,
-             mixed: bool = False) -> list[GridEstimate]:
+             mixed: bool = False, balanced: bool = False) -> list[GridEstimate]:
     """mixed=True: the cost field of a mixed bed, approximated by averaging the segregated state
-    with its mirror image x -> -x (each particle counted twice with half weight)."""
+    with its mirror image x -> -x (each particle counted twice with half weight).
+    balanced=True: slab grids (P 1 1) cut at the quantiles of the particle count along x, as
+    fix balance/slab does (other grids are skipped)."""
     from scipy.spatial import cKDTree        # scipy: in the venv's test extras (postprocess[test])
     rmax = float(r.max())
     tree = cKDTree(x)
@@ -76,6 +78,13 @@ def estimate(x: np.ndarray, r: np.ndarray, box: np.ndarray, grids: list[tuple[in
     out = []
     for g in grids:
         edges = [np.linspace(box[k, 0], box[k, 1], g[k] + 1) for k in range(3)]
+        if balanced:
+            if g[1] != 1 or g[2] != 1:
+                continue
+            order = np.argsort(x[:, 0])
+            c = np.cumsum(weight[order])
+            q = [x[order[np.searchsorted(c, c[-1] * k / g[0])], 0] for k in range(1, g[0])]
+            edges[0] = np.array([box[0, 0], *q, box[0, 1]])
         idx = [np.clip(np.searchsorted(edges[k], x[:, k], side="right") - 1, 0, g[k] - 1) for k in range(3)]
         rank = (idx[0] * g[1] + idx[1]) * g[2] + idx[2]
         P = g[0] * g[1] * g[2]

@@ -2,14 +2,22 @@
 // Properties (fix property/global):
 //   kn                      peratomtypepair  normal stiffness k_n [N/m], > 0
 //   coefficientRestitution  peratomtypepair  restitution e, 0.05 < e <= 1
+// History per contact: lsd_gamman, the dashpot gamma_n = 2 zeta sqrt(m* k_n), computed when the
+// contact forms and reused while it lasts (no sqrt on the force's critical path at every step;
+// particle masses are taken constant during a contact, as for gamma_t). "Forms" is read from the
+// contact stamp of tangential lsd (lsd_xi_step); with another tangential model gamma_n is
+// computed at every step.
 #ifndef WETDEM_NORMAL_MODEL_LSD_IMPL_H
 #define WETDEM_NORMAL_MODEL_LSD_IMPL_H
 
 #include <vector>
 #include "contact_models.h"
 #include "normal_model_base.h"
+#include "update.h"
+#include "kernels/lsd_common.h"
 #include "kernels/normal_lsd.h"
 #include "detail/check_timestep_default.h"
+#include "detail/rolling_lsd_coefficients.h"
 
 namespace LIGGGHTS {
 namespace ContactModels {
@@ -19,7 +27,8 @@ class NormalModel<LSD> : public NormalModelBase
 {
 public:
   NormalModel(LAMMPS *lmp, IContactHistorySetup *hsetup, class ContactModelBase *c)
-    : NormalModelBase(lmp, hsetup, c), ntypes_(0), is_wall_(c && c->is_wall()) {}
+    : NormalModelBase(lmp, hsetup, c), ntypes_(0), is_wall_(c && c->is_wall()), cmodel_(c),
+      gamman_offset_(hsetup->add_history_value("lsd_gamman", "0")), stamp_offset_(-1) {}
 
   void registerSettings(Settings &) {}
   inline void postSettings(IContactHistorySetup *, ContactModelBase *) {}
@@ -35,6 +44,10 @@ public:
     registry.connect("coeffRest", e, "model lsd");
     if (force->cg_active())
       error->cg(FLERR, "model lsd");
+
+    // the contact stamp of tangential lsd (constructed after this model), if present
+    const int t = cmodel_ ? cmodel_->get_history_offset(wetdem_liggghts::kTangentialLsdHistory) : -1;
+    stamp_offset_ = t >= 0 ? t + 3 : -1;
 
     ntypes_ = registry.max_type();
     coeff_.assign((ntypes_ + 1) * (ntypes_ + 1), wetdem::NormalLSD());
@@ -59,7 +72,18 @@ public:
     if (sidata.contact_flags)
       *sidata.contact_flags |= CONTACT_NORMAL_MODEL;
     const wetdem::NormalLSD &m = coeff_[sidata.itype * (ntypes_ + 1) + sidata.jtype];
-    const double gamman = m.gamma(sidata.meff);
+    double gamman;
+    if (stamp_offset_ >= 0) {
+      double *const hist = sidata.contact_history;
+      if (wetdem::lsd::contact_continues(hist[stamp_offset_], static_cast<double>(update->ntimestep))) {
+        gamman = hist[gamman_offset_];
+      } else {
+        gamman = m.gamma(sidata.meff);
+        if (sidata.computeflag && sidata.shearupdate) hist[gamman_offset_] = gamman;
+      }
+    } else {
+      gamman = m.gamma(sidata.meff);
+    }
     const double Fn = m.force(sidata.deltan, sidata.vn, gamman);
 
     sidata.Fn = Fn;
@@ -91,6 +115,9 @@ public:
 private:
   int ntypes_;
   bool is_wall_;   // pair style (false) or fix wall/gran (true)
+  ContactModelBase *cmodel_;
+  int gamman_offset_;   // history: gamma_n of the contact
+  int stamp_offset_;    // history: contact stamp of tangential lsd; -1 = not present
   std::vector<wetdem::NormalLSD> coeff_;   // (ntypes+1)^2, indexed [itype][jtype]
 };
 

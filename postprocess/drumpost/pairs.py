@@ -76,8 +76,9 @@ DEFAULT_LAYOUT = ("pos", "id", "force", "force_normal", "force_tangential", "del
 # tangential_model_history.h (tests/python/test_drumpost_history_names.py checks them against the
 # adapters). Used only when the count matches the dump.
 _MODEL_HISTORY = {
-    ("model", "lsd"): ("lsd_gamman",), ("model", "hooke"): (), ("model", "hooke/stiffness"): (),
-    ("tangential", "lsd"): ("lsd_xi_x", "lsd_xi_y", "lsd_xi_z", "lsd_xi_step", "lsd_gammat"),
+    ("model", "lsd"): (), ("model", "hooke"): (), ("model", "hooke/stiffness"): (),
+    ("tangential", "lsd"): ("lsd_xi_x", "lsd_xi_y", "lsd_xi_z", "lsd_xi_step", "lsd_gammat",
+                            "lsd_gamman"),
     ("tangential", "history"): ("shearx", "sheary", "shearz"),
     ("tangential", "no_history"): (),
     ("cohesion", "liquid_bridge"): ("lb_state", "lb_beta", "lb_slope", "lb_volume", "lb_drupt",

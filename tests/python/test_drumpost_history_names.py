@@ -11,7 +11,6 @@ from drumpost.pairs import _MODEL_HISTORY
 
 DETAIL = Path(__file__).resolve().parents[2] / "contact_models" / "liggghts" / "detail"
 ADAPTERS = {
-    ("model", "lsd"): ("normal_model_lsd_impl.h", "lsd_"),
     ("tangential", "lsd"): ("tangential_model_lsd_impl.h", "lsd_"),
     ("rolling_friction", "lsd"): ("rolling_model_lsd_impl.h", "lsd_"),
     ("cohesion", "liquid_bridge"): ("cohesion_model_liquid_bridge_impl.h", "lb_"),

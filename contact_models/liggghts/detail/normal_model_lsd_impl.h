@@ -2,10 +2,11 @@
 // Properties (fix property/global):
 //   kn                      peratomtypepair  normal stiffness k_n [N/m], > 0
 //   coefficientRestitution  peratomtypepair  restitution e, 0.05 < e <= 1
-// History per contact: lsd_gamman, the dashpot gamma_n = 2 zeta sqrt(m* k_n), computed when the
-// contact forms and reused while it lasts (no sqrt on the force's critical path at every step;
-// particle masses are taken constant during a contact, as for gamma_t). "Forms" is read from the
-// contact stamp of tangential lsd (lsd_xi_step); with another tangential model gamma_n is
+// The dashpot gamma_n = 2 zeta sqrt(m* k_n) is computed when a contact forms and reused while it
+// lasts (no sqrt on the force's critical path at every step; particle masses are taken constant
+// during a contact, as for gamma_t). With tangential lsd it lives in that adapter's history
+// block (value lsd_gamman, after lsd_gammat; "forms" is read from its stamp lsd_xi_step), so the
+// history layout of the other models stays as it was; with another tangential model gamma_n is
 // computed at every step.
 #ifndef WETDEM_NORMAL_MODEL_LSD_IMPL_H
 #define WETDEM_NORMAL_MODEL_LSD_IMPL_H
@@ -28,7 +29,7 @@ class NormalModel<LSD> : public NormalModelBase
 public:
   NormalModel(LAMMPS *lmp, IContactHistorySetup *hsetup, class ContactModelBase *c)
     : NormalModelBase(lmp, hsetup, c), ntypes_(0), is_wall_(c && c->is_wall()), cmodel_(c),
-      gamman_offset_(hsetup->add_history_value("lsd_gamman", "0")), stamp_offset_(-1) {}
+      gamman_offset_(-1), stamp_offset_(-1) {}
 
   void registerSettings(Settings &) {}
   inline void postSettings(IContactHistorySetup *, ContactModelBase *) {}
@@ -45,9 +46,11 @@ public:
     if (force->cg_active())
       error->cg(FLERR, "model lsd");
 
-    // the contact stamp of tangential lsd (constructed after this model), if present
+    // the history block of tangential lsd (constructed after this model), if present:
+    // lsd_xi_x, _y, _z, lsd_xi_step, lsd_gammat, lsd_gamman
     const int t = cmodel_ ? cmodel_->get_history_offset(wetdem_liggghts::kTangentialLsdHistory) : -1;
     stamp_offset_ = t >= 0 ? t + 3 : -1;
+    gamman_offset_ = t >= 0 ? t + 5 : -1;
 
     ntypes_ = registry.max_type();
     coeff_.assign((ntypes_ + 1) * (ntypes_ + 1), wetdem::NormalLSD());
@@ -116,7 +119,7 @@ private:
   int ntypes_;
   bool is_wall_;   // pair style (false) or fix wall/gran (true)
   ContactModelBase *cmodel_;
-  int gamman_offset_;   // history: gamma_n of the contact
+  int gamman_offset_;   // history: gamma_n of the contact (in tangential lsd's block)
   int stamp_offset_;    // history: contact stamp of tangential lsd; -1 = not present
   std::vector<wetdem::NormalLSD> coeff_;   // (ntypes+1)^2, indexed [itype][jtype]
 };

@@ -10,7 +10,8 @@
 // neighbour-list builds starts from a relaxed spring (LIGGGHTS only zeroes histories at
 // re-neighbouring, or in surfacesClose when a contact_distance_factor > 1 is set); and gamma_t,
 // which depends on the contact's m* only and is computed once when the contact forms (saves a
-// sqrt per contact and step; particle masses are taken constant during a contact).
+// sqrt per contact and step; particle masses are taken constant during a contact); and gamma_n,
+// which the normal lsd adapter keeps here in the same way (normal_model_lsd_impl.h).
 // With rolling_friction lsd in the same pair style / wall, this adapter evaluates the rolling and
 // twisting elements too (rolling_model_lsd_impl.h; same kernels, same history values), in one
 // pass: one coefficient lookup, one contact-age check (lsd_xi_step covers both elements) and one
@@ -45,6 +46,7 @@ public:
     hsetup->add_history_value("lsd_xi_z", "1");
     hsetup->add_history_value("lsd_xi_step", "0");
     hsetup->add_history_value("lsd_gammat", "0");
+    hsetup->add_history_value("lsd_gamman", "0");   // written and read by model lsd
     if (c) c->add_history_offset(wetdem_liggghts::kTangentialLsdHistory, history_offset_);
   }
 

@@ -18,7 +18,7 @@
 #include "kernels/lsd_common.h"
 #include "kernels/normal_lsd.h"
 #include "detail/check_timestep_default.h"
-#include "detail/rolling_lsd_coefficients.h"
+#include "detail/lsd_history_layout.h"
 
 namespace LIGGGHTS {
 namespace ContactModels {
@@ -46,11 +46,11 @@ public:
     if (force->cg_active())
       error->cg(FLERR, "model lsd");
 
-    // the history block of tangential lsd (constructed after this model), if present:
-    // lsd_xi_x, _y, _z, lsd_xi_step, lsd_gammat, lsd_gamman
-    const int t = cmodel_ ? cmodel_->get_history_offset(wetdem_liggghts::kTangentialLsdHistory) : -1;
-    stamp_offset_ = t >= 0 ? t + 3 : -1;
-    gamman_offset_ = t >= 0 ? t + 5 : -1;
+    // the history block of tangential lsd (constructed after this model), if present
+    using namespace wetdem_liggghts;
+    const int t = cmodel_ ? cmodel_->get_history_offset(kTangentialLsdHistory) : -1;
+    stamp_offset_ = t >= 0 ? t + kTangentialStampSlot : -1;
+    gamman_offset_ = t >= 0 ? t + kTangentialGammaNSlot : -1;
 
     ntypes_ = registry.max_type();
     coeff_.assign((ntypes_ + 1) * (ntypes_ + 1), wetdem::NormalLSD());

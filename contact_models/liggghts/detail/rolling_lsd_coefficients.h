@@ -12,15 +12,11 @@
 #include "error.h"
 #include "kernels/normal_lsd.h"
 #include "kernels/rolling_lsd.h"
+#include "detail/lsd_history_layout.h"
 #include "detail/lsd_properties.h"
 
 namespace wetdem_liggghts {
 
-// Keys under which the two adapters register the offset of their history block with
-// ContactModelBase::add_history_offset, and find each other (get_history_offset); they are the
-// names of the first history value of each block.
-constexpr const char *kTangentialLsdHistory = "lsd_xi_x";
-constexpr const char *kRollingLsdHistory = "lsd_roll_x";
 
 inline PairTable optional_pair_property(LAMMPS *lmp, PropertyRegistry &registry, const char *name,
                                         const char *caller, double dflt, RangeKind kind)

@@ -47,6 +47,7 @@ public:
     hsetup->add_history_value("lsd_xi_step", "0");
     hsetup->add_history_value("lsd_gammat", "0");
     hsetup->add_history_value("lsd_gamman", "0");   // written and read by model lsd
+    // (the order above is the layout of detail/lsd_history_layout.h)
     if (c) c->add_history_offset(wetdem_liggghts::kTangentialLsdHistory, history_offset_);
   }
 

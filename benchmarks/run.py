@@ -179,6 +179,13 @@ def _callgrind_tune(script: Path, base: dict, work: Path, rows: list, raw: dict)
                                f"{c['neighbors']} pairs"))
 
 
+def _shifted_state(base: dict, cache: Path) -> tuple[Path, float]:
+    """Static balance: a copy of the scene's state whose box is re-centred on the work median, so
+    that the equal 2-slab grid cuts there. Returns the copy and the cut position [m]."""
+    shifted = cache / f"{Path(str(base['state'])).stem}_shifted.data"
+    return shifted, scaling.shifted_box_state(Path(str(base["state"])), shifted)
+
+
 def group_mpi(cfg: Config, cache: Path, work: Path, rows: list, raw: dict) -> None:
     sc = scenes(cfg, cache, "both")
     for scene, (script, base) in sc.items():
@@ -189,9 +196,7 @@ def group_mpi(cfg: Config, cache: Path, work: Path, rows: list, raw: dict) -> No
                     Variant("np2_alt", script, {**b, "pgrid": alt}, 2)]
         grids = {"np1": "1 1 1", "np2": grid, "np2_alt": alt}
         if scene == "demo":
-            # static balance: the box re-centred on the work median moves the 2-slab cut there
-            shifted = cache / f"{Path(str(base['state'])).stem}_shifted.data"
-            xm = scaling.shifted_box_state(Path(str(base["state"])), shifted)
+            shifted, xm = _shifted_state(base, cache)
             variants.append(Variant("np2_shifted_box", script, {**b, "state": shifted}, 2))
             grids["np2_shifted_box"] = f"{grid}, cut at x = {xm * 1000:.1f} mm"
             variants.append(Variant("np2_balanced", script, {**b, "balance": 1}, 2))
@@ -231,9 +236,7 @@ def group_mpiwork(cfg: Config, cache: Path, work: Path, rows: list, raw: dict) -
         w1 = one["instructions"]
         runs = {"np2": two}
         if scene == "demo":
-            # static balance: the box re-centred on the work median moves the 2-slab cut there
-            shifted = cache / f"{Path(str(base['state'])).stem}_shifted.data"
-            xm = scaling.shifted_box_state(Path(str(base["state"])), shifted)
+            shifted, xm = _shifted_state(base, cache)
             runs["np2_shifted_box"] = callgrind.count_ranks(
                 script, {**b, "pgrid": grid, "state": shifted}, work / "mpiwork" / scene / "np2s", 2)
             runs["np2_shifted_box"]["cut_x"] = xm

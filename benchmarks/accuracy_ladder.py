@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Error against run time of the drum settings (issue 7, part 3; docs/stability.md).
+"""Error against run time of the drum settings (docs/stability.md).
 
 Runs a ladder of settings of the dry drum case (cases/drum_dry.in, `test` preset geometry,
 shortened to --revolutions) and writes for each rung: wall time, particle-steps/s of the
@@ -256,7 +256,7 @@ def plot(results: list[Result], path: Path, seed_dt_fraction: float) -> None:
     for r in ok:
         marker = "s" if "D60" in r.name else ("^" if "seed2" in r.name else "o")
         ax.loglog(r.cpu_total_s, max(r.S_rms_error, 1e-5), marker, ms=7, color=colour[r.name])
-        label = r.name + (f"  (dt = {r.dt:.2g} s: the seed's dt)" if abs(r.dt / 2e-4 - 1.0) < 0.02 else "")
+        label = r.name + (f"  (dt = {r.dt:.2g} s: the paper's dt)" if abs(r.dt / 2e-4 - 1.0) < 0.02 else "")
         ax.annotate(label, (r.cpu_total_s, max(r.S_rms_error, 1e-5)), fontsize=7,
                     xytext=(4, 3), textcoords="offset points")
     if noise:
@@ -275,7 +275,7 @@ def plot(results: list[Result], path: Path, seed_dt_fraction: float) -> None:
     ax2.set_xlabel("revolutions")
     ax2.set_ylabel("segregation index S")
     ax2.legend(fontsize=6, ncol=2)
-    ax2.set_title(f"S(t); the seed's dt = 2e-4 s would be {seed_dt_fraction:.2g} t_crit at k_n 80 N/m",
+    ax2.set_title(f"S(t); the paper's dt = 2e-4 s would be {seed_dt_fraction:.2g} t_crit at k_n 80 N/m",
                   fontsize=9)
     fig.tight_layout()
     fig.savefig(path, dpi=130)
@@ -309,7 +309,7 @@ def main() -> None:
                                 args.binary, args.casedir.resolve(), args.case))
     compare(results)
     write_csv(results, args.out / f"accuracy_ladder{suffix}.csv")
-    seed_fraction = 2e-4 / Rung("seed", 80.0, 1.0).t_crit()
+    seed_fraction = 2e-4 / Rung("paper", 80.0, 1.0).t_crit()
     if any(r.name == REFERENCE and r.status == "ok" for r in results):
         plot(results, args.out / f"accuracy_ladder{suffix}.png", seed_fraction)
     if args.markdown:

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
-"""Benchmark (not a test): read one 104,453-particle frame and compute S (seed Eq. 5-7).
+"""Benchmark (not a test): read one 104,453-particle frame and compute S (Gao et al. 2011, Eq. 5-7).
 
-The frame has the seed's particle counts (11,606 of 4 mm + 92,847 of 2 mm) at random positions
+The frame has the paper's particle counts (11,606 of 4 mm + 92,847 of 2 mm) at random positions
 in a 40 %-filled 500 mm drum, written as LIGGGHTS writes ``dump custom`` (columns id type radius
 x y z vx vy vz c_ncont, numbers as %g like LIGGGHTS), plain and gzipped. Prints the best of N repetitions of each step.
 

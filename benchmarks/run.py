@@ -14,8 +14,8 @@ valgrind --tool=callgrind (noise-free). Groups:
   mpiwork   the same 1 -> 2 rank runs under callgrind: instructions of each rank outside the
             MPI library ("work") give the speedup on dedicated cores, free of the machine's load
   tune      neighbour skin, neighbour style bin/multi, bin size, atom sorting (demo drum, lsd)
-  full      a slice of the seed's full drum (104,453 beads) on 1 and 2 ranks, extrapolated to
-            1.8e6 steps (seed) and to the cases' time step
+  full      a slice of the paper's full drum (104,453 beads) on 1 and 2 ranks, extrapolated to
+            1.8e6 steps (the paper) and to the cases' time step
   scaling   paper estimate for 2..128 ranks from the full-drum state (geometric load imbalance
             of equal slabs, ghost layers; LIGGGHTS-PUBLIC cannot balance) and the 1-rank slice
 
@@ -330,7 +330,7 @@ C_GHOST = 0.3     # cost of a ghost particle per step / cost of a local one (ass
 
 def _paper_scaling(state: Path, t1: float | None, dt_case: float, rows: list, raw: dict) -> None:
     x, r, box = scaling.read_state(state)
-    # the seed's start (flat, small left / large right) and a mixed bed inclined by a dynamic
+    # the paper's start (flat, small left / large right) and a mixed bed inclined by a dynamic
     # angle of repose of 30 deg (the rotating state)
     for label, mixed, tilt, bal in (("seed start, segregated, flat", False, 0.0, False),
                                     ("mixed bed, inclined 30 deg", True, 30.0, False),

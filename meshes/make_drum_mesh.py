@@ -12,7 +12,7 @@ and a chord (the sagitta) is
     s = R (1 - cos(pi / N))            (exact;  ~ R pi^2 / (2 N^2) for large N)
 
 and N is the smallest multiple of 4 with s <= f * r_small, where r_small is the radius of the
-small particles (1 mm in the seed) and f the allowed fraction (default 1 %).  The polygon is
+small particles (1 mm in the paper) and f the allowed fraction (default 1 %).  The polygon is
 inscribed, so the faceted wall is never outside the true circle: the drum loses at most
 s/R of its radius (area change <= 2 s / R).
 

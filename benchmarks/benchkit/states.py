@@ -5,8 +5,8 @@
 * demo  the demo drum of the cases, filled and settled by the real case
         (cases/drum_dry.in -var preset demo -var revolutions 0), whose particle dump at the start
         of rotation is turned into a data file.
-* full  the seed's full drum (0.5 m x 15 mm, 92,847 small + 11,606 large, small left, large
-        right as in the seed's Fig. 3): the case's own insertion + settling would take ~1 h of
+* full  the paper's full drum (0.5 m x 15 mm, 92,847 small + 11,606 large, small left, large
+        right as in the paper's Fig. 3): the case's own insertion + settling would take ~1 h of
         this machine, so the beads are placed on close-packed hexagonal layers (x-z planes, stacked along the axis)
         filling each half of the drum from the bottom (packing ~0.59 for both sizes) and relaxed under gravity
         with the case's models (benchmarks/scenes/drum_run.in relax N).

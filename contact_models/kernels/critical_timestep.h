@@ -73,8 +73,8 @@ inline double contact_duration(double k, double c, double m)
     return kPi / (omega0 * std::sqrt(1.0 - zeta * zeta));
 }
 
-// Dashpot coefficient of the seed's viscous bridge term at (or below) the clamp distance d_min,
-// in its lubrication limit (seed Eq. 4, second term, for rho2^2 >> d R*):
+// Dashpot coefficient of the paper's viscous bridge term at (or below) the clamp distance d_min,
+// in its lubrication limit (Gao et al. 2011, Eq. 4, second term, for rho2^2 >> d R*):
 //   c = 6 pi mu R*^2 / d_min  [kg/s],  mu [Pa s], R* = ri rj/(ri + rj) [m] (wall: ri), d_min [m].
 // It is the largest value the term takes (smaller necks and wider gaps give less).
 inline double viscous_bridge_dashpot(double mu, double Rstar, double d_min)

@@ -1,5 +1,5 @@
 // Pendular liquid bridge between two spheres (or a sphere and a plane):
-// toroidal (circular-arc meridian) geometry and the bridge force of the seed's Eq. (4)
+// toroidal (circular-arc meridian) geometry and the bridge force of the paper's Eq. (4)
 //
 //   F = pi*gamma*rho2*(rho1 + rho2)/rho1
 //     + (3/2)*pi*mu*v_n*rho2^4 / ( d*[d + rho2^2*(r1 + r2)/(2*r1*r2)]^2 )
@@ -17,7 +17,7 @@
 //  sphere 1 (radius r1) centred at the origin, sphere 2 (radius r2 = 1/k2, k2 = 0: plane)
 //  on the +x axis, surface gap d >= 0. beta1, beta2 filling angles, theta contact angle on
 //  both solids. The meridian is a circle arc of SIGNED curvature kappa1 = 1/rho1
-//  (kappa1 > 0: concave "neck" bridge, the seed's rho1 > 0; kappa1 < 0: convex "belly").
+//  (kappa1 > 0: concave "neck" bridge, the paper's rho1 > 0; kappa1 < 0: convex "belly").
 //  The arc is parametrised by the angle alpha of its normal, running from alpha1 = beta1 + theta
 //  on sphere 1 to alpha2 = pi - beta2 - theta on sphere 2. Everything is written in kappa1 so
 //  that the straight-meridian case (rho1 -> infinity) stays regular.
@@ -60,7 +60,7 @@ struct BridgeParams {
     double sin_t;     // sin(theta)
     double gamma;     // surface tension [N/m]
     double mu;        // liquid viscosity [Pa s]; 0 switches the viscous term off
-    double d_min;     // viscous clamp distance [m] (seed: 10 um)
+    double d_min;     // viscous clamp distance [m] (the paper: 10 um)
 };
 
 inline BridgeParams make_params(double r1, double k2, double theta, double gamma, double mu, double d_min)
@@ -233,7 +233,7 @@ inline ArcGeometry arc_geometry(const BridgeParams& p, double d, double beta1)
 // pressure + surface tension across the section of radius y at normal angle alpha,
 //   F = 2 pi gamma y sin(alpha) - pi y^2 dp,  dp = gamma (sin(alpha)/y - kappa1),
 //   F = pi gamma y (sin(alpha) + y kappa1);
-// at the gorge (sin = 1, y = rho2) this is the seed's pi gamma rho2 (rho1 + rho2)/rho1.
+// at the gorge (sin = 1, y = rho2) this is the paper's pi gamma rho2 (rho1 + rho2)/rho1.
 inline double static_force(const BridgeParams& p, const ArcGeometry& g)
 {
     if (!(g.y_star > 0.0)) return 0.0;   // neck pinched off: no load-carrying bridge
@@ -241,7 +241,7 @@ inline double static_force(const BridgeParams& p, const ArcGeometry& g)
     return f;
 }
 
-// Viscous term of seed Eq. (4), attractive positive [N] (v_n > 0 separating gives a force
+// Viscous term of the paper's Eq. (4), attractive positive [N] (v_n > 0 separating gives a force
 // resisting separation, v_n < 0 approaching gives repulsion):
 //   F_v = (3/2) pi mu v_n rho2^4 / ( d_c [d_c + rho2^2 (r1 + r2)/(2 r1 r2)]^2 ),
 //   d_c = max(d, d_min). For rho2^2 >> d R* it tends to 6 pi mu R*^2 v_n / d_c,

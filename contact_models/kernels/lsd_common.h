@@ -1,4 +1,4 @@
-// Shared pieces of the four-equation linear spring-dashpot-slider model (seed §2.1, Fig. 1):
+// Shared pieces of the four-equation linear spring-dashpot-slider model (Gao et al. 2011, §2.1, Fig. 1):
 // small 3-vector helpers, the objective update of a spring history in the contact plane, the
 // Coulomb-type slider, and the effective masses / inertias that the default dampings use.
 // Plain C++14, no LIGGGHTS types; every function is inline and allocation-free.

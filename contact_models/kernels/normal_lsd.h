@@ -1,4 +1,4 @@
-// Normal element of the four-equation linear spring-dashpot model (seed §2.1, element 1).
+// Normal element of the four-equation linear spring-dashpot model (Gao et al. 2011, §2.1, element 1).
 //
 //   F_n = k_n * delta - gamma_n * v_n                       [N], positive = repulsive
 //   gamma_n = 2 zeta sqrt(m* k_n),  zeta = -ln(e) / sqrt(pi^2 + ln^2 e)

@@ -1,5 +1,5 @@
 // Rolling and twisting elements of the four-equation linear spring-dashpot model
-// (seed §2.1, elements 3 and 4; seed Eq. 3: T_r = T_r,t (rolling) + T_r,n (twisting)).
+// (Gao et al. 2011, §2.1, elements 3 and 4; the paper's Eq. 3: T_r = T_r,t (rolling) + T_r,n (twisting)).
 //
 // w = omega_i - omega_j [rad/s] (a wall has omega = 0), n unit normal (j -> i),
 // w_t = w - n (n.w) rolling rate, w_n = n.w twisting rate, R* = ri rj/(ri + rj) (wall: ri).
@@ -13,7 +13,7 @@
 //
 // Convention of the friction coefficients: dimensionless, torque cap = mu R* |F_n| (the EPSD
 // convention of Ai, Chen, Rotter & Ooi 2011, Powder Technol. 206:269, and of LIGGGHTS' epsd
-// models). The seed's mu_r = 5e-4 is read this way, for both rolling and twisting.
+// models). The paper's mu_r = 5e-4 is read this way, for both rolling and twisting.
 //
 // Defaults (docs/contact-model-lsd.md):
 //   k_r  = c_r  mu_r^2  R*^2 k_n, c_r = 2.25   (Ai et al. 2011, EPSD rolling stiffness)

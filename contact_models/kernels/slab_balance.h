@@ -4,7 +4,7 @@
 // sub-domain boundaries (comm->xsplit / ysplit / zsplit, fractions of the box) from LAMMPS.
 // A thin rotating drum is decomposed into slabs along one axis; the bed fills only the lower
 // part of the drum and its load moves as the bed tilts and segregates, so equal-width slabs are
-// unequally loaded (benchmarks/README.md: work imbalance 1.36 on two ranks at the seed's start).
+// unequally loaded (benchmarks/README.md: work imbalance 1.36 on two ranks at the paper's start).
 //
 // The work along the axis is given as a histogram of nbins equal bins (the weight of every
 // particle, e.g. 1 + its neighbour count, added to the bin of its centre). Within a bin the weight

@@ -1,4 +1,4 @@
-// Tangential element of the four-equation linear spring-dashpot model (seed §2.1, element 2):
+// Tangential element of the four-equation linear spring-dashpot model (Gao et al. 2011, §2.1, element 2):
 //
 //   xi  <- R(xi) + v_t dt                 spring displacement [m], R = turn into the current
 //                                         contact plane keeping |xi| (lsd_common.h)

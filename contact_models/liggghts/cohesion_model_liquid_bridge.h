@@ -1,4 +1,4 @@
-// LIGGGHTS registration of the toroidal liquid-bridge cohesion model (seed Eq. 4):
+// LIGGGHTS registration of the toroidal liquid-bridge cohesion model (Gao et al. 2011, Eq. 4):
 //   pair_style gran model ... cohesion liquid_bridge [volume_fixed on|off]
 //   fix wall/gran ... model ... cohesion liquid_bridge
 // Only this line is seen where LIGGGHTS collects model identifiers; the implementation is in

@@ -1,4 +1,4 @@
-// liquid-bridge: standalone evaluator of the toroidal liquid-bridge model (seed Eq. 4) using
+// liquid-bridge: standalone evaluator of the toroidal liquid-bridge model (Gao et al. 2011, Eq. 4) using
 // the same kernel as the LIGGGHTS cohesion model `liquid_bridge`.
 //
 //   liquid-bridge --r1 R1 --r2 R2|inf --gap D --theta-deg T --volume V --gamma G
@@ -23,7 +23,7 @@ namespace {
 const char* kUsage =
     "usage: liquid-bridge --r1 R1 --r2 R2|inf --gap D --theta-deg T --volume V --gamma G\n"
     "                     [--mu MU] [--vn VN] [--dmin DMIN]\n"
-    "Toroidal pendular liquid bridge (seed Eq. 4), SI units:\n"
+    "Toroidal pendular liquid bridge (Gao et al. 2011, Eq. 4), SI units:\n"
     "  --r1         radius of particle 1 [m], > 0\n"
     "  --r2         radius of particle 2 [m], > 0, or 'inf' for a plane wall\n"
     "  --gap        surface separation d [m], >= 0\n"

@@ -1,7 +1,7 @@
 """drumpost: post-processing of LIGGGHTS rotating-drum runs (wet/dry binary mixing).
 
 Modules by responsibility: :mod:`dumpio` (text dumps), :mod:`particles`, :mod:`pairs` (readers),
-:mod:`species`, :mod:`geometry`, :mod:`segregation` (seed Eq. 5-7), :mod:`series`,
+:mod:`species`, :mod:`geometry`, :mod:`segregation` (Gao et al. 2011, Eq. 5-7), :mod:`series`,
 :mod:`stages`, :mod:`pattern`, :mod:`forces`, :mod:`plots`, :mod:`animate`, :mod:`validate`,
 :mod:`report`, :mod:`writers`, :mod:`cli`.
 """

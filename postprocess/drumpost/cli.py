@@ -83,10 +83,10 @@ def _add_common(p: argparse.ArgumentParser) -> None:
                    help="drum centre in the cross-section, m (default 0,0)")
     g.add_argument("--radius", type=float, default=None, metavar="M",
                    help="inner drum radius, m (default: from the cases' 'drum: D = ...' log "
-                        "line, else 0.25 = the seed's 500 mm drum)")
+                        "line, else 0.25 = the paper's 500 mm drum)")
     g.add_argument("--cell", type=_cell_arg, default=0.02, metavar="M|auto",
-                   help="segregation cell side, m (default 0.02, seed Eq. 5-7); 'auto' = drum "
-                        "diameter / 25 (the seed's ratio) but at least 2 large-particle "
+                   help="segregation cell side, m (default 0.02, the paper's Eq. 5-7); 'auto' = drum "
+                        "diameter / 25 (the paper's ratio) but at least 2 large-particle "
                         "diameters, for smaller drums")
     g.add_argument("--cell-origin", default="0,0", metavar="A,B",
                    help="a cell corner, relative to the drum centre, m (default 0,0)")
@@ -474,7 +474,7 @@ def build_parser() -> argparse.ArgumentParser:
     sub = ap.add_subparsers(dest="command", metavar="COMMAND")
     sub.required = True
 
-    p = sub.add_parser("segregation", help="segregation index S per frame (seed Eq. 5-7)",
+    p = sub.add_parser("segregation", help="segregation index S per frame (Gao et al. 2011, Eq. 5-7)",
                        description="Segregation index S of every frame. DUMP arguments that are "
                                    "files form one run; each directory argument is a run folder "
                                    "(its particle dumps), so several runs can be overlaid.")
@@ -535,7 +535,7 @@ def build_parser() -> argparse.ArgumentParser:
                    help="separate bridge-force pair dumps, if the run writes them")
     p.add_argument("--step", type=int, help="pair frame to use (default last)")
     p.add_argument("--measure", choices=("normal", "total"), default="normal",
-                   help="contact force magnitude: normal part (seed Fig. 7) or total")
+                   help="contact force magnitude: normal part (Gao et al. 2011, Fig. 7) or total")
     p.add_argument("--contacts-plot", help="PNG of the contact-force chains")
     p.add_argument("--bridges-plot", help="PNG of the liquid-bridge-force chains")
     p.add_argument("--histogram", help="PNG of the f/<f> distributions")
@@ -560,7 +560,7 @@ def build_parser() -> argparse.ArgumentParser:
     _add_common(p)
     p.set_defaults(func=cmd_pattern)
 
-    p = sub.add_parser("validate", help="seed's qualitative findings; compare with references",
+    p = sub.add_parser("validate", help="the paper's qualitative findings; compare with references",
                        description="Checks S0 ~ 0.5, fast fall, plateau, S_wet < S_dry (labels "
                                    "containing 'dry'/'wet'); with --reference, RMS and plateau "
                                    "differences against a CSV with columns revolutions,S[,S_err]. "
@@ -585,11 +585,11 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--particles", help="glob of particle dumps in a run folder")
     p.add_argument("--pairs", help="glob of pair dumps in a run folder")
     p.add_argument("--bridges", help="glob of separate bridge dumps in a run folder")
-    p.add_argument("--times", help="snapshot times, s (default: the seed's 120,260,340,360 "
+    p.add_argument("--times", help="snapshot times, s (default: the paper's 120,260,340,360 "
                                    "within the run, else 4 evenly spaced frames)")
     p.add_argument("--animation", action="store_true", help="also write an animation per run")
     p.add_argument("--dpi", type=int, default=150,
-                   help="resolution of the figures (default 150; 200-300 for seed-scale beds)")
+                   help="resolution of the figures (default 150; 200-300 for paper-scale beds)")
     p.add_argument("--fps", type=float, default=5.0, help="animation frames per second")
     _add_pairs(p)
     _add_common(p)

@@ -1,4 +1,4 @@
-"""Force networks (seed Figs. 7, 8): contact-force and liquid-bridge-force chains and statistics.
+"""Force networks (Gao et al. 2011, Figs. 7, 8): contact-force and liquid-bridge-force chains and statistics.
 
 Conventions (LIGGGHTS ``compute pair/gran/local``): ``fx fy fz`` is the total pair force on
 particle 1 (contact + cohesion); ``delta = r1 + r2 - |x2 - x1|`` (> 0 overlap). With the unit

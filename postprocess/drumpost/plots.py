@@ -1,7 +1,7 @@
 """Figures: S(t) curves, particle cross-sections, local-composition maps, force chains.
 
 All lengths are shown in mm in the drum cross-section (x to the right, z up for the default axis),
-with the drum wall drawn. Colours: large particles dark, small light (as in the seed's Figs. 4, 5);
+with the drum wall drawn. Colours: large particles dark, small light (as in the paper's Figs. 4, 5);
 force chains coloured by f/<f> with a perceptually uniform map and widths growing with force.
 Figures are plain ``matplotlib.figure.Figure`` objects (no pyplot, no backend switch), so the
 functions work in scripts, notebooks and headless runs alike.
@@ -86,7 +86,7 @@ def particle_figure(frame: ParticleFrame, species: SpeciesSpec, geometry: DrumGe
 def snapshot_grid_figure(rows: Sequence[Sequence[tuple]], species: SpeciesSpec,
                          geometries: Sequence[DrumGeometry], path: Optional[Path] = None,
                          dpi: int = 130):
-    """Seed-style panel figure (Figs. 4, 5): one row per run, one column per time.
+    """Paper-style panel figure (Figs. 4, 5): one row per run, one column per time.
 
     ``rows[i]``: list of (frame, title) for run i, drawn in the drum of ``geometries[i]``."""
     nr = len(rows)
@@ -180,10 +180,10 @@ def draw_chains(ax, chains: Chains, cmap: str = "inferno_r", vmax_rel: float = 3
                 max_width: float = 2.6, label: str = "f / <f>", fig=None,
                 extent_mm: Optional[float] = None):
     """Segments between centres (mm); colour by f/<f>, width proportional to f up to the 99th
-    percentile force (the seed: "thickness and brightness proportional to the force").
+    percentile force (the paper: "thickness and brightness proportional to the force").
 
     With ``extent_mm`` (the plotted width in mm) the widths are capped at half the typical
-    segment length on paper, so that a seed-scale network (segments of 3 mm in a 500 mm drum)
+    segment length on paper, so that a paper-scale network (segments of 3 mm in a 500 mm drum)
     stays a network instead of a blot. Strong segments are drawn last."""
     if chains.n == 0:
         ax.text(0.5, 0.5, "no pairs", transform=ax.transAxes, ha="center")

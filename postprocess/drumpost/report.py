@@ -52,7 +52,7 @@ def _why(exc: Exception) -> str:
     return f"unexpected {type(exc).__name__}: {exc} (please report it)"
 
 
-#: snapshot times of the seed's Figs. 4, 5 and 9 (s)
+#: snapshot times of the paper's Figs. 4, 5 and 9 (s)
 SEED_TIMES = (120.0, 260.0, 340.0, 360.0)
 
 
@@ -61,7 +61,7 @@ class ReportOptions:
     species: SpeciesSpec = field(default_factory=SpeciesSpec)
     geometry: DrumGeometry = field(default_factory=DrumGeometry)
     radius_from_log: bool = False  # take each run's drum radius from its log when it has one
-    cell: Optional[float] = 0.02  # None: drum diameter / 25 per run (the seed's ratio)
+    cell: Optional[float] = 0.02  # None: drum diameter / 25 per run (the paper's ratio)
     origin: Tuple[float, float] = (0.0, 0.0)
     dt: Optional[float] = None
     rpm: Optional[float] = None
@@ -297,14 +297,14 @@ def make_report(runs: Sequence[RunFolder], out: Path, options: ReportOptions = R
     xlabel = curves[0]["xlabel"] if len({c["xlabel"] for c in curves}) == 1 else "x"
     segregation_figure(curves, _target(out / "segregation.png", force), xlabel=xlabel,
                        stages=[r.stages for r in results], dpi=options.dpi)
-    figs.append(("Segregation index S (seed Eq. 5-7); dashed: end of fast mixing, dotted: start "
+    figs.append(("Segregation index S (Gao et al. 2011, Eq. 5-7); dashed: end of fast mixing, dotted: start "
                  "of steady state, band: plateau +/- tolerance", "segregation.png"))
     with_panels = [r for r in results if r.panels]
     if with_panels:
         snapshot_grid_figure([r.panels for r in with_panels], options.species,
                              [r.geometry for r in with_panels],
                              _target(out / "snapshots.png", force))
-        figs.append(("Cross-sections of all runs at the snapshot times (as the seed's Figs. 4, 5)",
+        figs.append(("Cross-sections of all runs at the snapshot times (as the paper's Figs. 4, 5)",
                      "snapshots.png"))
         for r in with_panels:
             r.panels = []  # release the frames
@@ -385,7 +385,7 @@ def _write_summary(out: Path, results: List[_RunResult], figs, checks, fstats, p
             md.append(f"| {s['label']} | {s['step']} | {s['n_contacts']} | "
                       f"{_fmt(s['coordination_number'], 3)} | {shares} | "
                       f"{_fmt(s['mean_contact_force'], 3)} | {s['n_bridges']} | {bpp} |")
-    md += ["", "## Seed's qualitative findings", "", "| check | run | result | value | criterion |",
+    md += ["", "## The paper's qualitative findings", "", "| check | run | result | value | criterion |",
            "|---|---|---|---|---|"]
     for c in checks:
         d = c.as_dict()

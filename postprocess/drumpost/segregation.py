@@ -1,19 +1,19 @@
-"""Segregation index of Gao et al. (2011), seed Eq. (5)-(7).
+"""Segregation index of Gao et al. (2011), Eq. (5)-(7).
 
     S = sqrt( (1/k) * sum_i k_i (a_i - a_bar)^2 )        (5)
     k = sum_i k_i                                          (6)
     k_i = N_i / N_t                                        (7)
 
-Cells are squares of side ``cell`` (20 mm in the seed) in the drum cross-section, one cell through
+Cells are squares of side ``cell`` (20 mm in the paper) in the drum cross-section, one cell through
 the whole axial thickness. A particle belongs to the cell of its centre. N_i is the number of
 "equivalent particles" in cell i (a particle of diameter d counts (d/d_small)^3), N_t = sum N_i,
 a_i is the volume fraction of the tracked species in cell i (= its share of the equivalent
 count) and a_bar its fraction in the whole drum. Empty cells have k_i = 0 and drop out.
 
 The grid has a cell corner at ``origin`` (relative to the drum centre, default the centre itself),
-so the vertical plane through the drum axis -- the seed's initial interface -- is a cell boundary.
+so the vertical plane through the drum axis -- the paper's initial interface -- is a cell boundary.
 With that grid the fully separated initial state gives exactly S = sqrt(a_bar (1 - a_bar)), which
-is 0.5 for the seed's 1:1 volume ratio.
+is 0.5 for the paper's 1:1 volume ratio.
 """
 from __future__ import annotations
 
@@ -83,7 +83,7 @@ def cell_stats(xz: np.ndarray, weights: np.ndarray, tracked: np.ndarray, cell: f
 
 def segregation_index(xz: np.ndarray, weights: np.ndarray, tracked: np.ndarray,
                       cell: float = 0.02, origin: Tuple[float, float] = (0.0, 0.0)) -> float:
-    """S of seed Eq. (5) for cross-section coordinates, equivalent counts and a species mask."""
+    """S of the paper's Eq. (5) for cross-section coordinates, equivalent counts and a species mask."""
     return cell_stats(xz, weights, tracked, cell, origin).index()
 
 
@@ -121,9 +121,9 @@ def random_mix_reference(frame: ParticleFrame, species: SpeciesSpec = SpeciesSpe
 
 
 def auto_cell(geometry: DrumGeometry, frame: ParticleFrame | None = None) -> float:
-    """Cell side for ``--cell auto``: the seed's ratio, drum diameter / 25 (20 mm in 500 mm),
-    but not below two diameters of the largest particle (the seed's cell is five), so that a
-    small drum with the seed's particles still has cells holding several particles."""
+    """Cell side for ``--cell auto``: the paper's ratio, drum diameter / 25 (20 mm in 500 mm),
+    but not below two diameters of the largest particle (the paper's cell is five), so that a
+    small drum with the paper's particles still has cells holding several particles."""
     cell = 2.0 * geometry.radius / 25.0
     if frame is not None and frame.radius is not None and frame.n:
         cell = max(cell, 4.0 * float(frame.radius.max()))

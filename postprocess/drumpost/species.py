@@ -1,11 +1,11 @@
 """Which particles are "the species" of the segregation index, and their equivalent counts.
 
-Species can be identified by particle ``type`` or by ``radius`` (``--species-by``). The seed's
+Species can be identified by particle ``type`` or by ``radius`` (``--species-by``). The paper's
 system has two sizes (2 mm and 4 mm); by radius, particles larger than the split radius (default:
 geometric mean of the smallest and largest radius in the frame) are "large". By type, the tracked
 species is a set of type numbers.
 
-Equivalent-particle counts (seed Eq. 7): the smallest diameter is the unit and a particle of
+Equivalent-particle counts (Gao et al. 2011, Eq. 7): the smallest diameter is the unit and a particle of
 diameter d counts (d / d_small)**3, i.e. its volume in units of a small particle's volume.
 """
 from __future__ import annotations
@@ -108,7 +108,7 @@ class SpeciesSpec:
         return large if self.tracked == "large" else ~large
 
     def weights(self, frame: ParticleFrame) -> np.ndarray:
-        """Equivalent-particle count of every particle, (d / d_small)**3 (seed Eq. 7)."""
+        """Equivalent-particle count of every particle, (d / d_small)**3 (Gao et al. 2011, Eq. 7)."""
         r = self.radii(frame)
         d_small = self.d_small if self.d_small is not None else 2.0 * float(r.min())
         return (2.0 * r / d_small) ** 3

@@ -1,4 +1,4 @@
-"""The three mixing stages of S(t) (seed section 4: fast mixing, competition, steady state).
+"""The three mixing stages of S(t) (Gao et al. 2011, section 4: fast mixing, competition, steady state).
 
 Rule (documented in docs/postprocessing.md; all thresholds are options):
 

@@ -1,4 +1,4 @@
-"""Compare S(revolutions) of runs with reference curves and with the seed's qualitative findings.
+"""Compare S(revolutions) of runs with reference curves and with the paper's qualitative findings.
 
 Reference CSV (a user's digitized curve, e.g. of Chou et al. 2010; none is shipped): a header line
 with at least the columns ``revolutions,S``; optional ``S_err``; lines starting with ``#`` are
@@ -8,7 +8,7 @@ Metrics against a reference: RMS of (S_run - S_ref) at the reference abscissae i
 range (run linearly interpolated); plateau difference S_ss,run - S_ss,ref (plateaus by
 :mod:`drumpost.stages`); the start of the steady state of both.
 
-Qualitative checks (seed section 4, Fig. 6):
+Qualitative checks (Gao et al. 2011, section 4, Fig. 6):
 
 - ``S0``: the first S is within ``tol_s0`` (0.05) of 0.5 (fully separated, 1:1 volume ratio);
 - ``fast fall``: the fast-mixing stage removes at least half of the total drop S0 - S_ss, and
@@ -133,12 +133,12 @@ def qualitative_checks(runs: Sequence[Series], tol_s0: float = 0.05,
         checks.append(Check("competition stage", run.label, None,
                             f"further fall {st.fall_in_competition:.3f}, rise "
                             f"{st.rise_in_competition:.3f}",
-                            "seed: dry falls slowly further, wet rises slightly"))
+                            "the paper: dry falls slowly further, wet rises slightly"))
         for word in ("dry", "wet"):
             if _is(run.label, word) and word not in found:
                 found[word] = st
     if "dry" in found and "wet" in found:
         d, w = found["dry"].S_steady, found["wet"].S_steady
         checks.append(Check("wet < dry", "dry vs wet", w < d, f"S_wet = {w:.4f}, S_dry = {d:.4f}",
-                            "steady S_wet < S_dry (seed Fig. 6)"))
+                            "steady S_wet < S_dry (Gao et al. 2011, Fig. 6)"))
     return checks

@@ -3,8 +3,8 @@
 //    does it (half kick, drift, force with the half-step velocity, half kick): just below the
 //    predicted critical step the motion stays bounded, just above it grows without bound;
 //  - closed-form limits (2/omega for a spring, 2m/c for a dashpot);
-//  - the seed's published numbers (c dt/m* ~ 1.8 for mu = 0.1 Pa s, d_min = 10 um,
-//    dt = 2e-4 s, 2 mm and 4 mm glass beads; liggghts-notes.md, issue 7);
+//  - the paper's parameters (mu = 0.1 Pa s, d_min = 10 um, dt = 2e-4 s, 2 mm and 4 mm glass
+//    beads), for which c dt/m* ~ 1.8 follows by hand (docs/stability.md);
 //  - the liquid-bridge kernel's viscous force, whose slope in v_n must never exceed the
 //    dashpot coefficient that the check uses;
 //  - the rigid-body inertia of two solid spheres for the tangential and couple inertias.
@@ -51,7 +51,7 @@ std::vector<Case> oscillator_cases()
     const double k = 2000.0;      // [N/m]
     for (double zeta : {0.0, 0.016, 0.1, 0.5, 1.0, 3.0, 20.0})
         cs.push_back({k, 2.0 * zeta * std::sqrt(k * m), m});
-    cs.push_back({0.0, 0.047, m});            // pure dashpot (the seed's bridge term)
+    cs.push_back({0.0, 0.047, m});            // pure dashpot (the paper's bridge term)
     cs.push_back({1e6, 0.0, 1e-9});           // very stiff, very light
     return cs;
 }
@@ -111,7 +111,7 @@ TEST(CriticalTimestep, ContactDurationIsNotTheStabilityBound)
 
 TEST(CriticalTimestep, SeedViscousBridgeSitsAt1p8OfTheLimit2)
 {
-    // seed: glass 2500 kg/m^3, d = 2 and 4 mm, mu = 0.1 Pa s, d_min = 10 um, dt = 2e-4 s
+    // the paper: glass 2500 kg/m^3, d = 2 and 4 mm, mu = 0.1 Pa s, d_min = 10 um, dt = 2e-4 s
     const double rho = 2500.0, mu = 0.1, dmin = 1e-5, dt = 2e-4;
     const double r1 = 1e-3, r2 = 2e-3;
     const double m1 = rho * 4.0 / 3.0 * kPi * r1 * r1 * r1;
@@ -129,7 +129,7 @@ TEST(CriticalTimestep, SeedViscousBridgeSitsAt1p8OfTheLimit2)
 
 TEST(CriticalTimestep, BridgeDashpotBoundsTheKernelsViscousForce)
 {
-    // The check's c = 6 pi mu R*^2/d_min must be the supremum of F_v/v_n of the seed's term
+    // The check's c = 6 pi mu R*^2/d_min must be the supremum of F_v/v_n of the paper's term
     // (kernels/liquid_bridge_toroidal.h) over neck radii rho2 and gaps d.
     const double r1 = 1e-3, r2 = 2e-3, mu = 0.1, dmin = 1e-5;
     const auto p = wetdem::liquid_bridge::make_params(r1, 1.0 / r2, 0.0, 0.02, mu, dmin);

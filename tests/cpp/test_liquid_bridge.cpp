@@ -272,7 +272,7 @@ TEST(LiquidBridge, ShiMcCarthyVolumeSplit)
 
 // The per-pair table (setup-time tabulation of F_static(d), rho2(d)) reproduces the direct
 // solve within its tolerance over [0, D_rupt] whenever build_table() accepts it, and it is
-// accepted for every smooth case (theta <= 40 deg here, the seed's range).
+// accepted for every smooth case (theta <= 40 deg here, the paper's range).
 TEST(LiquidBridge, TableMatchesTheSolve)
 {
     static lb::BridgeTable table;   // large: keep it off the stack

@@ -56,7 +56,7 @@ TEST(SlabBalance, LinearLoadCutsAtSquareRoots)
 
 TEST(SlabBalance, MatchesParticleCountOfABidisperseBed)
 {
-  // particles of weight 1 + neighbour-like counts, clustered on the left as in the seed's start
+  // particles of weight 1 + neighbour-like counts, clustered on the left as in the paper's start
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   std::vector<std::pair<double, double>> p;   // (position, weight)

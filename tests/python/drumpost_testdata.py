@@ -8,7 +8,7 @@ import numpy as np
 
 from drumpost.writers import write_text_dump
 
-R_DRUM = 0.25  # m, the seed's drum
+R_DRUM = 0.25  # m, the paper's drum
 THICK = 0.015  # m
 PARTICLE_COLS = ["id", "type", "radius", "x", "y", "z", "vx", "vy", "vz"]
 
@@ -39,7 +39,7 @@ def particle_table(pos: np.ndarray, radius: np.ndarray, types: np.ndarray) -> np
 
 
 def separated_bed(n_large: int, n_small: int, rng: np.random.Generator):
-    """The seed's initial state: large (type 1, r = 2 mm) at x > 0, small (type 2, 1 mm) x < 0."""
+    """The paper's initial state: large (type 1, r = 2 mm) at x > 0, small (type 2, 1 mm) x < 0."""
     left = bed_points(4 * n_small, rng)
     left = left[left[:, 0] < 0][:n_small]
     right = bed_points(4 * n_large, rng)
@@ -71,7 +71,7 @@ def mixed_types(n: int, p: float, rng: np.random.Generator) -> np.ndarray:
 
 def mix_fraction(pos: np.ndarray, f_large: float, rng: np.random.Generator,
                  n_large: Optional[int] = None):
-    """Random species labels with the volume ratio of the seed: returns radius, types."""
+    """Random species labels with the volume ratio of the paper; returns radius, types."""
     n = pos.shape[0]
     is_large = rng.random(n) < f_large if n_large is None else np.isin(
         np.arange(n), rng.choice(n, n_large, replace=False))

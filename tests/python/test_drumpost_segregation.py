@@ -1,4 +1,4 @@
-"""Segregation index (seed Eq. 5-7) against answers derived by hand."""
+"""Segregation index (Gao et al. 2011, Eq. 5-7) against answers derived by hand."""
 from __future__ import annotations
 
 import numpy as np
@@ -18,7 +18,7 @@ def frame(pos, radius, types) -> ParticleFrame:
 
 
 def test_fully_separated_equal_volumes_gives_exactly_one_half():
-    # Seed's initial state, 1:1 volume ratio (N_small = 8 N_large for d = 2, 4 mm). Every
+    # The paper's initial state, 1:1 volume ratio (N_small = 8 N_large for d = 2, 4 mm). Every
     # occupied cell holds one species only (the interface x = 0 is a cell boundary), so
     # a_i in {0, 1}, a_bar = 1/2 and (a_i - a_bar)^2 = 1/4 in every cell with k_i > 0:
     # S = sqrt(sum k_i / 4 / sum k_i) = 1/2 whatever the weights.

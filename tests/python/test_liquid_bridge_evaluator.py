@@ -51,13 +51,13 @@ def test_viscous_term_sign_clamp_and_lubrication_limit():
     assert sep["rho2"] ** 2 > 1e3 * 1e-8 * r_star
     assert sep["F_viscous"] == pytest.approx(6 * math.pi * mu * r_star**2 * vn / 1e-8, rel=1e-3)
     # clamp: below d_min the viscous force is the one at d_min (same neck)
-    # (seed Eq. 4 second term evaluated at d_min with the evaluator's neck radius)
+    # (Gao et al. 2011, Eq. 4 second term evaluated at d_min with the evaluator's neck radius)
     dmin = 1e-5
     for gap in (0.0, 1e-7, 5e-6):
         a = run_evaluator(gap=gap, vn=vn, dmin=dmin, **base)
         rho2 = a["rho2"]
-        seed = 1.5 * math.pi * mu * vn * rho2**4 / (dmin * (dmin + rho2**2 / (2 * r_star)) ** 2)
-        assert a["F_viscous"] == pytest.approx(seed, rel=1e-12)
+        paper_term = 1.5 * math.pi * mu * vn * rho2**4 / (dmin * (dmin + rho2**2 / (2 * r_star)) ** 2)
+        assert a["F_viscous"] == pytest.approx(paper_term, rel=1e-12)
     # above d_min the unclamped gap is used: smaller force at larger gap
     b = run_evaluator(gap=2e-5, vn=vn, dmin=dmin, **base)
     assert 0.0 < b["F_viscous"] < a["F_viscous"]

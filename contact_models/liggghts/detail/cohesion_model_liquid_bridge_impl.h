@@ -1,12 +1,12 @@
 // Thin LIGGGHTS adapter of the toroidal liquid bridge (kernels/liquid_bridge_toroidal.h),
-// seed Eq. (4): static "gorge" force + viscous force with the d_min clamp, between particles
+// the paper's Eq. (4): static "gorge" force + viscous force with the d_min clamp, between particles
 // and between a particle and a wall (sphere-plane limit). docs/liquid-bridge.md has the details.
 //
 // Properties (fix property/global), SI units:
 //   surfaceTension         scalar       gamma [N/m], >= 0
 //   contactAngle           peratomtype  theta [deg], 0 <= theta < 90 (pair: mean of the two types)
 //   fluidViscosity         scalar       mu [Pa s], >= 0 (0 switches the viscous term off)
-//   minSeparationDistance  scalar       d_min [m], > 0 (seed: 1e-5)
+//   minSeparationDistance  scalar       d_min [m], > 0 (the paper: 1e-5)
 //   liquidContent          scalar       liquid/solid volume of every particle, 0 <= c <= 0.2
 //                                       (Shi & McCarthy 2008 split; default volume rule)
 //   liquidBridgeVolume     scalar       V [m^3], > 0, every bridge (only with volume_fixed on)
@@ -153,7 +153,7 @@ public:
     }
     if (!(dmin_ > 0.0)) {
       snprintf(msg, sizeof msg, "%s: minSeparationDistance (fix property/global, absolute length in m, "
-               "seed value 1e-5) must be > 0, got %g", caller, dmin_);
+               "the paper's value 1e-5) must be > 0, got %g", caller, dmin_);
       error->all(FLERR, msg);
     }
     if (volume_fixed_ && !(volume_ > 0.0)) {

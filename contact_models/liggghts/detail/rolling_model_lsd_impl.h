@@ -1,9 +1,9 @@
 // Thin LIGGGHTS adapter of wetdem::RollingLSD (kernels/rolling_lsd.h): rolling torque about a
-// tangential axis and twisting torque about the normal (seed Eq. 3).
+// tangential axis and twisting torque about the normal (Gao et al. 2011, Eq. 3).
 //   pair_style gran ... rolling_friction lsd ...      fix wall/gran ... rolling_friction lsd ...
 // Properties (fix property/global ... peratomtypepair):
 //   coefficientRollingFriction         mu_r >= 0, required; cap mu_r R* |F_n|; 0 = rolling off
-//   coefficientTwistingFriction        mu_tw >= 0, optional, default mu_r (the seed uses one
+//   coefficientTwistingFriction        mu_tw >= 0, optional, default mu_r (the paper uses one
 //                                      rolling-friction coefficient for both); 0 = twisting off
 //   coeffRollingStiffness              c_r > 0, optional, default 2.25: k_r = c_r mu_r^2 R*^2 kn
 //                                      (Ai et al. 2011; same meaning as LIGGGHTS' epsd3)

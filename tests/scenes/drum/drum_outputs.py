@@ -22,7 +22,7 @@ CASES = REPO / "cases"
 MESHES = REPO / "meshes"
 PRESET = "test"  # the preset the scene tests run
 
-# seed values (docs/drum-cases.md, seed spec section 3)
+# the paper's values (docs/drum-cases.md, docs/paper.md)
 D_SEED = 0.5  # m
 RPM_SEED = 1.0  # 1/min
 THICKNESS = 0.015  # m
@@ -34,7 +34,7 @@ def liggghts_binary() -> Path:
 
 
 def froude_period(diameter: float) -> float:
-    """Rotation period [s] with the seed's Froude number omega^2 R / g kept."""
+    """Rotation period [s] with the paper's Froude number omega^2 R / g kept."""
     omega_seed = 2.0 * math.pi * RPM_SEED / 60.0
     omega = omega_seed * math.sqrt(D_SEED / diameter)
     return 2.0 * math.pi / omega

@@ -1,7 +1,7 @@
 """The real `test`-preset runs, dry and wet, go through `drumpost report` end to end.
 
 Independent expectations: at t = 0 every 20 mm cell holds one species only (large right, small
-left of the axis, which is a cell edge), so the seed's index is S0 = sqrt(a (1 - a)) with a the
+left of the axis, which is a cell edge), so the paper's index is S0 = sqrt(a (1 - a)) with a the
 solid-volume fraction of one species over the whole drum (docs/postprocessing.md); and every
 part of the report that the run folders support is written.
 """

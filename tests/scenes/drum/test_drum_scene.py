@@ -1,8 +1,8 @@
 """The drum cases on the `test` preset (40 mm drum), dry and wet, under mpirun -np 2.
 
-Expectations are derived here from the seed's values and the scaling rules of
+Expectations are derived here from the paper's values and the scaling rules of
 docs/drum-cases.md, not from the run: drum radius, particle counts N_i = fill phi V / (2 v_i),
-rotation period T = 60 s sqrt(D / 0.5 m) (Froude number of the seed kept).
+rotation period T = 60 s sqrt(D / 0.5 m) (Froude number of the paper kept).
 """
 from __future__ import annotations
 
@@ -18,7 +18,7 @@ from drum_outputs import PRESET
 D = do.preset_value(PRESET, "D")
 R = 0.5 * D
 PHI = do.preset_value(PRESET, "phi_pack")
-FILL = 0.40  # seed
+FILL = 0.40  # the paper
 N_SMALL, N_LARGE = do.expected_counts(D, FILL, PHI)
 
 
@@ -27,7 +27,7 @@ def _particle_frames(run) -> list[do.Frame]:
 
 
 def test_expected_counts_are_the_seed_ratio():
-    # equal solid volumes of both species (seed: 11,606 x 4 mm ~ 92,847 x 2 mm / 8)
+    # equal solid volumes of both species (the paper: 11,606 x 4 mm ~ 92,847 x 2 mm / 8)
     assert N_SMALL == pytest.approx(8 * N_LARGE, rel=0.01)
 
 
@@ -124,7 +124,7 @@ def test_pair_dumps_match_particle_dumps(drum_run):
 def test_wet_bridges(wet_run):
     """Wet: every touching pair carries a bridge; separated bridges end within the Lian et al.
     (1993) rupture distance (1 + theta/2) V^(1/3), V from the Shi & McCarthy (2008) split of
-    the seed's 3 % liquid; per-particle counts = 2 x pair bridges + wall bridges."""
+    the paper's 3 % liquid; per-particle counts = 2 x pair bridges + wall bridges."""
     content, theta = 0.03, math.radians(10.0)
 
     def share(ri, rj):

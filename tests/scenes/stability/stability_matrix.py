@@ -38,7 +38,7 @@ ELASTIC_TOL = 0.015
 # estimate of the stored spring energy at full steps gives 0.00 % excess in the same scan.
 DISSIPATIVE_TOL = 0.002
 GAMMA = 0.0209         # surface tension of the wet rows [N/m] (cases' PDMS value)
-CONTENT = 0.03         # liquid content of the wet rows (seed: 3 %)
+CONTENT = 0.03         # liquid content of the wet rows (the paper: 3 %)
 
 
 def liggghts_bin() -> Path:

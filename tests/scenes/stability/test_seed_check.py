@@ -1,10 +1,10 @@
-"""The check on the seed's own wet parameters (issue 7: "it must fire as designed").
+"""The check on the paper's own wet parameters (it must fire as designed).
 
-Seed (Gao et al. 2011): glass beads of 2 and 4 mm (2500 kg/m^3), mu = 0.1 Pa s,
+The paper (Gao et al. 2011): glass beads of 2 and 4 mm (2500 kg/m^3), mu = 0.1 Pa s,
 d_min = 10 um, dt = 2e-4 s; its liquid-bridge dashpot c = 6 pi mu R*^2/d_min gives
-c dt/m* = 1.8 for bead pairs (liggghts-notes.md) and, with R* = r and m* = m, 3.6 for a bead on a
-wall, above the explicit limit 2. The seed gives no k_n: with the drum cases' 2000 N/m the
-normal spring already limits; with a spring soft enough for the seed's dt (10 N/m) the
+c dt/m* = 1.8 for bead pairs (docs/stability.md) and, with R* = r and m* = m, 3.6 for a bead on a
+wall, above the explicit limit 2. The paper gives no k_n: with the drum cases' 2000 N/m the
+normal spring already limits; with a spring soft enough for the paper's dt (10 N/m) the
 bridge dashpot at the wall is what stops the run. Expected numbers are computed here.
 """
 from __future__ import annotations

@@ -1,4 +1,4 @@
-"""Stiff and extreme stability matrix (issue 7, docs/stability.md), driving the pack's LIGGGHTS.
+"""Stiff and extreme stability matrix (docs/stability.md), driving the pack's LIGGGHTS.
 
 For every row of stability_matrix.rows() (one factor at a time around a base case):
   - at 0.5x the predicted largest safe dt the check lets the run go, the run stays finite and
@@ -97,7 +97,7 @@ REST = Row("rest", "rest", e=0.5, wall=True, v0=0.0, mus=0.0, mur=0.0)
 HARD_LIMIT_ROWS = [replace(REST, label="dry kn=1", kn=1.0), replace(REST, label="dry kn=1e3"),
                    replace(REST, label="dry kn=1e6", kn=1e6)]
 if bridge_available():
-    # d_min well below the neck's rho2^2/(2 R*) (~0.1 mm here): the seed's viscous term is then
+    # d_min well below the neck's rho2^2/(2 R*) (~0.1 mm here): the paper's viscous term is then
     # at its lubrication limit 6 pi mu R*^2/d_min, the bound the check uses (docs/stability.md)
     HARD_LIMIT_ROWS += [replace(REST, label="wet mu=10 dmin=1um", bridge=True, mu=10.0, dmin=1e-6),
                         replace(REST, label="wet mu=0.1 dmin=1um", bridge=True, mu=0.1, dmin=1e-6)]

@@ -118,7 +118,7 @@ def test_sphere_wall_bridge_pull_off(run_liggghts, tmp_path, wall):
 
 
 def test_setup_reports_the_viscous_dashpot_limit_at_the_seed_values(run_liggghts):
-    """Seed: mu = 0.1 Pa s, d_min = 10 um, dt = 2e-4 s, 2 mm glass beads. Independent value:
+    """The paper: mu = 0.1 Pa s, d_min = 10 um, dt = 2e-4 s, 2 mm glass beads. Independent value:
     c = 6 pi mu R*^2/d_min, m* = m/2, c dt/m* = 6 pi 0.1 (0.5e-3)^2/1e-5 * 2e-4 / (2500 pi/6 (2e-3)^3 / 2)."""
     m_star = 2500 * math.pi / 6 * (2e-3) ** 3 / 2
     expected = 6 * math.pi * 0.1 * (0.5e-3) ** 2 / 1e-5 * 2e-4 / m_star

@@ -304,7 +304,7 @@ def group_full(cfg: Config, cache: Path, work: Path, rows: list, raw: dict) -> N
         rows.append(report.row("full", "full drum", f"{name} time per step", per_step, "s/step",
                                f"{s.atoms} beads, {s.steps} steps, {s.neigh_builds} neighbour builds, "
                                f"atoms max/ave {s.imbalance:.2f}"))
-        rows.append(report.row("full", "full drum", f"{name} 1.8e6 steps (seed dt 2e-4 s)",
+        rows.append(report.row("full", "full drum", f"{name} 1.8e6 steps (paper's dt 2e-4 s)",
                                per_step * SEED_STEPS / 3600.0, "h", "time per step as measured"))
         rows.append(report.row("full", "full drum", f"{name} 360 s at the cases' dt",
                                per_step * SEED_T / dt_case / 3600.0, "h",
@@ -332,9 +332,9 @@ def _paper_scaling(state: Path, t1: float | None, dt_case: float, rows: list, ra
     x, r, box = scaling.read_state(state)
     # the paper's start (flat, small left / large right) and a mixed bed inclined by a dynamic
     # angle of repose of 30 deg (the rotating state)
-    for label, mixed, tilt, bal in (("seed start, segregated, flat", False, 0.0, False),
+    for label, mixed, tilt, bal in (("paper's start, segregated, flat", False, 0.0, False),
                                     ("mixed bed, inclined 30 deg", True, 30.0, False),
-                                    ("seed start, fix balance/slab", False, 0.0, True),
+                                    ("paper's start, fix balance/slab", False, 0.0, True),
                                     ("mixed bed, inclined 30 deg, fix balance/slab", True, 30.0, True)):
         est = scaling.estimate(x, r, box, PAPER_GRIDS, c_ghost=C_GHOST, mixed=mixed, tilt_deg=tilt,
                                balanced=bal)

@@ -40,6 +40,12 @@ target_include_directories(liggghts PRIVATE
   "${CMAKE_SOURCE_DIR}/contact_models/liggghts"   # adapter implementations (detail/)
   "${CMAKE_SOURCE_DIR}/contact_models")           # physics kernels (kernels/)
 
+# gzip-compressed dumps (`dump ... *.gz`, read_data of .gz): upstream pipes through the gzip
+# program when LAMMPS_GZIP is defined; only these three sources test it.
+set_source_files_properties("${LIGGGHTS_BUILD_SRC}/dump.cpp" "${LIGGGHTS_BUILD_SRC}/reader.cpp"
+                            "${LIGGGHTS_BUILD_SRC}/read_data.cpp"
+                            PROPERTIES COMPILE_DEFINITIONS LAMMPS_GZIP)
+
 find_package(MPI REQUIRED COMPONENTS CXX)
 target_link_libraries(liggghts PRIVATE MPI::MPI_CXX)
 

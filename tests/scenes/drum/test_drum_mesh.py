@@ -18,7 +18,7 @@ sys.modules["make_drum_mesh"] = mdm
 _spec.loader.exec_module(mdm)
 
 R_SMALL = 0.5 * do.D_SMALL
-COMMITTED = {0.5: "drum_D500_L15.stl", 0.04: "drum_D40_L15.stl"}
+COMMITTED = {0.5: "drum_D500_L15.stl", 0.06: "drum_D60_L15.stl", 0.04: "drum_D40_L15.stl"}
 
 
 def read_binary_stl(path) -> np.ndarray:

@@ -1,0 +1,223 @@
+"""One ensemble member: run the drum case into its run folder, then write its small result.
+
+Result folder <results>/<study>/<member>/ holds S.csv (drumpost segregation), thermo.csv (the
+rotation phase's thermo: KE, rotational KE, contacts, bridges) and member.json (setting, seeds,
+dt, steps, CPU time, overlaps, the frozen commit and the binary's sha256, the sha256 of the two
+CSVs). member.json is written last, atomically: a member is finished iff it parses, says
+"complete" or "failed" and the CSVs still have the recorded hashes. A run folder without a
+finished result belongs to a killed attempt and is removed before the member runs again.
+"""
+from __future__ import annotations
+
+import csv
+import ctypes
+import hashlib
+import json
+import math
+import os
+import re
+import resource
+import shutil
+import signal
+import subprocess
+import sys
+import time
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Callable
+
+import numpy as np
+
+from .config import Member, Study
+
+D_SMALL = 0.002            # cases/drum_common.in d_small [m]: overlaps are given per d_small
+RESULT_FILES = ("S.csv", "thermo.csv")
+_LOOP = re.compile(r"Loop time of (\S+) on \d+ procs for (\d+) steps with (\d+) atoms")
+_CHECK = re.compile(r"^check/timestep/lsd: dt = (\S+) s, critical step (\S+) s \((.*?)\), dt/t_crit")
+_KN = re.compile(r"^drum: kn = (\S+) N/m, dt = (\S+) s, small-small contact time (\S+) s")
+_COUNTS = re.compile(r"^drum: D = (\S+) m, L = \S+ m, N_small = (\d+), N_large = (\d+)")
+_PHI = re.compile(r"^drum: reached packing fraction (\S+)")
+_FILL = re.compile(r"^drum: reached fill fraction (\S+)")
+
+
+@dataclass(frozen=True)
+class Frozen:
+    """The case files and the binary a study runs with."""
+    commit: str
+    casedir: Path
+    binary: Path
+    binary_sha256: str
+
+
+def sha256(path: Path) -> str:
+    h = hashlib.sha256()
+    with open(path, "rb") as fh:
+        for block in iter(lambda: fh.read(1 << 20), b""):
+            h.update(block)
+    return h.hexdigest()
+
+
+def read_result(resdir: Path) -> dict | None:
+    """member.json of a finished member (complete or failed), None if unfinished or damaged."""
+    try:
+        res = json.loads((resdir / "member.json").read_text())
+    except (OSError, ValueError):
+        return None
+    if res.get("status") == "failed":
+        return res
+    if res.get("status") != "complete":
+        return None
+    for name, digest in res.get("files", {}).items():
+        p = resdir / name
+        if not p.is_file() or sha256(p) != digest:
+            return None
+    return res
+
+
+def command(member: Member, study: Study, frozen: Frozen, rundir: Path, nice: int) -> list[str]:
+    s = member.setting
+    cmd = [] if nice == 0 else ["nice", "-n", str(nice)]
+    cmd += [str(frozen.binary), "-echo", "none", "-log", "none",
+            "-in", str(frozen.casedir / f"drum_{member.case}.in"),
+            "-var", "casedir", str(frozen.casedir), "-var", "preset", study.preset,
+            "-var", "D", repr(study.D), "-var", "revolutions", repr(study.revolutions),
+            "-var", "seed_small", str(member.seeds[0]), "-var", "seed_large", str(member.seeds[1]),
+            "-var", "steps_per_tc", repr(s.steps_per_tc), "-var", "kn_seed", repr(s.kn_seed),
+            "-var", "dt_check_warn", "yes", "-var", "rundir", str(rundir)]
+    return cmd
+
+
+def _die_with_parent() -> None:
+    """Child side: SIGTERM when the runner dies (Linux prctl PR_SET_PDEATHSIG), so that a killed
+    runner never leaves a LIGGGHTS process writing into a run folder."""
+    try:
+        ctypes.CDLL("libc.so.6", use_errno=True).prctl(1, signal.SIGTERM)
+    except OSError:
+        pass
+
+
+def run_liggghts(cmd: list[str], cwd: Path, screen: Path,
+                 tick: Callable[[float], None], every_s: float = 60.0) -> tuple[int, float, float]:
+    """Run cmd (stdout+stderr into `screen`), calling tick(elapsed) every `every_s`;
+    returns (exit status, wall s, CPU s of the process: user + sys from wait4)."""
+    t0 = time.monotonic()
+    with open(screen, "w") as out:
+        proc = subprocess.Popen(cmd, cwd=cwd, stdout=out, stderr=subprocess.STDOUT,
+                                preexec_fn=_die_with_parent)
+    next_tick = t0 + every_s
+    while True:
+        pid, status, ru = os.wait4(proc.pid, os.WNOHANG)
+        if pid == proc.pid:
+            break
+        if time.monotonic() >= next_tick:
+            tick(time.monotonic() - t0)
+            next_tick += every_s
+        time.sleep(1.0)
+    proc.returncode = os.waitstatus_to_exitcode(status)
+    return proc.returncode, time.monotonic() - t0, ru.ru_utime + ru.ru_stime
+
+
+def rotation_progress(log: Path) -> float | None:
+    """Revolutions reached by the rotation phase (v_revs of the last thermo line after the
+    outputs.in print line that starts it), None while filling and settling."""
+    try:
+        text = log.read_text(errors="replace")
+    except OSError:
+        return None
+    k = text.rfind("drum: outputs every")
+    if k < 0:
+        return None
+    for line in reversed(text[k:].splitlines()):
+        parts = line.split()
+        if len(parts) >= 3:
+            try:
+                return float(parts[2]) if float(parts[0]) >= 0 else None
+            except ValueError:
+                continue
+    return 0.0
+
+
+def parse_run_log(text: str) -> dict:
+    """What the result needs from log.liggghts (drum print lines, check line, loop times)."""
+    out: dict = {"done": "drum: done" in text}
+    lines = text.splitlines()
+    for l in lines:
+        for key, rx, conv in (("kn", _KN, float), ("counts", _COUNTS, str), ("phi_reached", _PHI, float),
+                              ("fill_reached", _FILL, float)):
+            m = rx.match(l)
+            if m:
+                out[key] = [float(g) if key != "counts" else g for g in m.groups()] if key in ("kn", "counts") \
+                    else conv(m.group(1))
+    checks = [l for l in lines if _CHECK.match(l)]
+    if checks:
+        m = _CHECK.match(checks[-1])
+        out["check_line"] = checks[-1]
+        out["check_dt"], out["check_t_crit"] = float(m.group(1)), float(m.group(2))
+        out["check_element"] = m.group(3)
+    loops = _LOOP.findall(text)
+    out["loop_wall_s"] = sum(float(t) for t, _, _ in loops)
+    if loops:
+        t, n, a = loops[-1]
+        out["rotation_wall_s"], out["rotation_steps"], out["atoms"] = float(t), int(n), int(a)
+    return out
+
+
+def overlaps(rundir: Path) -> tuple[float, float]:
+    """Mean and max overlap / d_small of the touching pairs of all pair dumps (dry: column 19,
+    delta, cases/include/lsd_wet0.in); NaN if the dumps carry no delta column (wet)."""
+    from drumpost.dumpio import iter_text_frames
+    total, count, largest = 0.0, 0, 0.0
+    for f in sorted(rundir.glob("pairs_*.dump")):
+        for fr in iter_text_frames(f):
+            if fr.n == 0:
+                continue
+            if fr.data.shape[1] != 19:
+                return math.nan, math.nan
+            d = fr.data[:, 18]
+            d = d[d > 0.0]
+            total, count = total + float(d.sum()), count + d.size
+            largest = max(largest, float(d.max(initial=0.0)))
+    if count == 0:
+        return math.nan, math.nan
+    return total / count / D_SMALL, largest / D_SMALL
+
+
+def write_thermo_csv(log: Path, path: Path) -> dict:
+    """The rotation phase's thermo (drumpost.runinfo.parse_log keeps the chain after the last
+    reset_timestep) as CSV; returns its means."""
+    from drumpost.runinfo import parse_log
+    th = parse_log(log).thermo
+    cols = {"step": "Step", "time": "Time", "revolutions": "revs", "ke_trans": "KinEng",
+            "ke_rot": "erot", "contacts": "contacts", "bridges": "bridges"}
+    missing = [v for v in cols.values() if v not in th]
+    if missing:
+        raise RuntimeError(f"{log}: thermo columns {missing} missing (cases/drum_common.in thermo_style)")
+    with open(path, "w", newline="") as fh:
+        w = csv.writer(fh)
+        w.writerow(cols)
+        for row in zip(*(th[v] for v in cols.values())):
+            w.writerow([f"{x:.10g}" for x in row])
+    ke = th["KinEng"] + th["erot"]
+    return {"ke_mean_J": float(np.mean(ke)), "ke_max_J": float(np.max(ke)),
+            "contacts_mean": float(np.mean(th["contacts"])), "bridges_mean": float(np.mean(th["bridges"]))}
+
+
+def write_segregation_csv(rundir: Path, path: Path, cell: float | None) -> dict:
+    """S(t) with `drumpost segregation` (geometry and time axis from the run's log)."""
+    tmp = rundir / "S.csv"
+    tmp.unlink(missing_ok=True)
+    drumpost = Path(sys.executable).parent / "drumpost"
+    subprocess.run([str(drumpost), "segregation", str(rundir), "--csv", str(tmp),
+                    "--cell", "auto" if cell is None else repr(cell), "--quiet", "--no-progress"],
+                   check=True, capture_output=True, text=True)
+    shutil.copyfile(tmp, path)
+    with open(path) as fh:
+        rows = list(csv.DictReader(fh))
+    return {"frames": len(rows), "S_first": float(rows[0]["S"]), "S_last": float(rows[-1]["S"])}
+
+
+def steady_S(S_csv: Path, start_rev: float) -> float:
+    with open(S_csv) as fh:
+        rows = [(float(r["revolutions"]), float(r["S"])) for r in csv.DictReader(fh)]
+    vals = [s for rev, s in rows if rev >= start_rev - 1e-9]
+    return float(np.mean(vals)) if vals else math.nan

@@ -1,0 +1,98 @@
+"""Smoke test of benchmarks/ensemble.py: a 2-member study of the `test` preset drum
+(0.002 revolution) runs, writes complete member results with the requested time step, does
+not rerun finished members and reruns a member whose result was never completed.
+
+The time step is checked against the closed form written here from docs/stability.md
+(t_crit = 2/omega0 (sqrt(1+zeta^2) - zeta) of the small-small normal spring-dashpot, e = 0.95,
+k_n = 1000 N/m x D / 0.5 m) and against the critical step the C++ check prints."""
+from __future__ import annotations
+
+import json
+import math
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+REPO = Path(__file__).resolve().parents[3]
+TOOL = REPO / "benchmarks" / "ensemble.py"
+BINARY = Path(os.environ.get("LIGGGHTS_BIN", REPO / "build" / "liggghts"))
+D, REVS = 0.04, 0.002
+CONFIG = f"""
+seed_pairs = [[15485863, 32452843]]
+[studies.smoke]
+preset = "test"
+D = {D}
+revolutions = {REVS}
+cases = ["dry"]
+settings = [[0.1, 1.0], [0.3, 1.0]]
+seeds = 1
+steady_from = 0.0
+cell = "auto"
+"""
+
+
+def t_crit_small_pair(kn: float) -> float:
+    m = 0.5 * 2500.0 * math.pi / 6.0 * 0.002 ** 3          # m* of two 2 mm glass beads [kg]
+    zeta = -math.log(0.95) / math.sqrt(math.pi ** 2 + math.log(0.95) ** 2)
+    return 2.0 / math.sqrt(kn / m) * (math.sqrt(1.0 + zeta ** 2) - zeta)
+
+
+def _run(tmp: Path, *extra: str) -> subprocess.CompletedProcess:
+    cmd = [sys.executable, str(TOOL), "--config", str(tmp / "studies.toml"), "--runs", str(tmp / "runs"),
+           "--results", str(tmp / "results"), "run", "smoke", "--binary", str(BINARY),
+           "--casedir", str(REPO / "cases"), "--figures", str(tmp / "fig"), "--nice", "0", *extra]
+    proc = subprocess.run(cmd, capture_output=True, text=True, timeout=300)
+    assert proc.returncode == 0, proc.stdout[-3000:] + proc.stderr[-3000:]
+    return proc
+
+
+@pytest.fixture(scope="module")
+def study(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    if not BINARY.exists():
+        raise FileNotFoundError(f"{BINARY} not found: run `make build` or set LIGGGHTS_BIN")
+    tmp = tmp_path_factory.mktemp("ensemble")
+    (tmp / "studies.toml").write_text(CONFIG)
+    _run(tmp)
+    return tmp
+
+
+def _member(tmp: Path, name: str) -> dict:
+    return json.loads((tmp / "results" / "smoke" / name / "member.json").read_text())
+
+
+def test_members_run_at_the_requested_fraction_of_the_critical_step(study: Path) -> None:
+    kn = 1000.0 * D / 0.5
+    period = 60.0 * math.sqrt(D / 0.5)
+    for f in (0.1, 0.3):
+        r = _member(study, f"dry_f{f:g}_k1_s1")
+        assert r["status"] == "complete"
+        assert r["kn"] == pytest.approx(kn, rel=1e-9)
+        assert r["dt"] == pytest.approx(f * t_crit_small_pair(kn), rel=1e-5)
+        assert r["check_dt_over_tcrit"] == pytest.approx(f, rel=1e-4)
+        assert r["rotation_steps"] == round(REVS * period / r["dt"])
+        assert len(r["binary_sha256"]) == 64 and r["cpu_s"] > 0.0
+        assert 0.0 < r["overlap_mean_rel"] < r["overlap_max_rel"] < 0.5
+    # above the check's 0.2 t_crit the run continues with a warning (dt_check_warn yes)
+    assert "EXCEEDED" in _member(study, "dry_f0.3_k1_s1")["check_line"]
+
+
+def test_aggregates_list_every_setting_with_the_reference_first(study: Path) -> None:
+    lines = (study / "results" / "smoke" / "dry_settings.csv").read_text().splitlines()
+    assert [l.split(",")[1] for l in lines[1:]] == ["f0.1_k1", "f0.3_k1"]
+    assert (study / "fig" / "ensemble_smoke_dry.png").stat().st_size > 10_000
+
+
+def test_finished_members_are_not_rerun_and_an_unfinished_one_is(study: Path) -> None:
+    keep = study / "results" / "smoke" / "dry_f0.1_k1_s1" / "member.json"
+    before = keep.stat().st_mtime_ns
+    # an attempt killed before its result was complete: run folder left, member.json missing
+    (study / "results" / "smoke" / "dry_f0.3_k1_s1" / "member.json").unlink()
+    out = _run(study).stdout
+    assert "1 finished, 1 to run" in out
+    assert "dry_f0.3_k1_s1: removing the run folder of an unfinished attempt" in out
+    assert keep.stat().st_mtime_ns == before
+    assert _member(study, "dry_f0.3_k1_s1")["status"] == "complete"
+    assert "0 to run" in _run(study).stdout

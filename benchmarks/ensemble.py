@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Ensembles of drum runs: members = case (dry|wet) x setting (dt/t_crit, k_n factor) x seed.
+"""Ensembles of drum runs: members = case (dry|wet) x setting (dt/t_crit, k_n factor) x insertion seed.
 
 Studies are defined in benchmarks/ensemble_studies.toml. Each member is one run of
 cases/drum_{dry,wet}.in from a FROZEN copy of the case files and the binary (so that changes on

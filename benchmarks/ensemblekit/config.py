@@ -66,7 +66,7 @@ class Study:
         return self.settings[0]
 
     def members(self, case: str | None = None) -> list[Member]:
-        """Run order: case, then setting (config order), then seed."""
+        """Run order: case, then setting (config order), then insertion seed."""
         return [Member(c, s, k + 1, pair) for c in self.cases if case in (None, c)
                 for s in self.settings for k, pair in enumerate(self.seed_pairs)]
 

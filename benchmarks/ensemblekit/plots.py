@@ -45,7 +45,7 @@ def figure(sums: list[SettingSummary], path: Path, title: str) -> None:
     ax.grid(True, which="both", alpha=0.3)
     for s in sums:
         mk, c = _style(s)
-        g, m, se = s.curve.grid, s.curve.mean, s.curve.se
+        g, m, se = s.stats.series.x, s.stats.series.mean, s.stats.series.se
         lw = 2.5 if s is ref else 1.0
         ax2.plot(g, m, color=c, lw=lw, ls="-" if s.setting.kn_factor == 1.0 else ("--" if s.setting.kn_factor == 0.5 else ":"),
                  label=f"{s.setting.fraction:g} t_crit, k_n x {s.setting.kn_factor:g}")

@@ -11,7 +11,7 @@ import numpy as np
 
 from .config import RESTITUTION, Setting, Study
 from .member import read_result
-from .stats import EnsembleCurve, aggregate_curves, compare_to_reference, mean_se
+from .stats import SettingStats, errors_against, mean_se, member_curves, plateau, reference_stages
 from .timestep import restitution_error_range
 
 
@@ -20,64 +20,69 @@ class SettingSummary:
     case: str
     setting: Setting
     members: list[dict]
-    curve: EnsembleCurve
+    stats: SettingStats
     row: dict
 
 
 def _curve(resdir: Path) -> np.ndarray:
+    """(step, revolutions, S) rows of a member's S.csv (frames without S dropped)."""
     with open(resdir / "S.csv") as fh:
-        rows = [(float(r["revolutions"]), float(r["S"])) for r in csv.DictReader(fh) if r["S"] != ""]
+        rows = [(float(r["step"]), float(r["revolutions"]), float(r["S"]))
+                for r in csv.DictReader(fh) if r["S"] != ""]
     return np.array(rows)
 
 
 def summarize(study: Study, results: Path, case: str) -> list[SettingSummary]:
     """One summary per setting with at least one complete member (reference first)."""
-    out_every = 1.0 / 30.0   # the cases' out_every_rev default (grid of the ensemble means)
-    grid = np.arange(0.0, study.revolutions + 1e-9, out_every)
     sums = []
     for s in study.settings:
-        res, curves = [], []
+        res, names, curves = [], [], []
         for k in range(1, len(study.seed_pairs) + 1):
             d = results / f"{case}_{s.name}_s{k}"
             r = read_result(d)
             if r and r["status"] == "complete":
                 res.append(r)
+                names.append(d.name)
                 curves.append(_curve(d))
         if res:
-            sums.append(SettingSummary(case, s, res, aggregate_curves(curves, grid), {}))
+            sums.append(SettingSummary(case, s, res, SettingStats(member_curves(names, curves), None), {}))
     ref = next((x for x in sums if x.setting == study.reference), None)
+    stages = reference_stages(ref.stats.series) if ref and len(ref.members) > 1 else None
     for x in sums:
-        x.row = _row(x, ref, study)
+        if stages is not None:
+            x.stats.plateau = plateau(x.stats.series, stages)
+    for x in sums:
+        x.row = _row(x, ref)
     return sums
 
 
-def _row(x: SettingSummary, ref: SettingSummary | None, study: Study) -> dict:
+def _row(x: SettingSummary, ref: SettingSummary | None) -> dict:
     m = x.members
     col = lambda k: [float(r[k]) if r.get(k) is not None else math.nan for r in m]  # noqa: E731
     cpu, cpu_se = mean_se(col("cpu_s"))
-    ss, ss_se = mean_se(col("S_steady"))
     ke, ke_se = mean_se(col("ke_mean_J"))
     e_lo, e_hi = restitution_error_range(x.setting.fraction, RESTITUTION)
+    p = x.stats.plateau
     row = {"case": x.case, "setting": x.setting.name, "dt_over_tcrit": x.setting.fraction,
            "kn_factor": x.setting.kn_factor, "kn": m[0]["kn"], "dt": m[0]["dt"], "members": len(m),
            "cpu_s_mean": cpu, "cpu_s_se": cpu_se, "rotation_steps": m[0]["rotation_steps"],
-           "S_steady_mean": ss, "S_steady_se": ss_se, "ke_mean_J": ke, "ke_se_J": ke_se,
+           "S_steady_mean": p.estimate.mean if p else math.nan, "S_steady_se": p.estimate.se if p else math.nan,
+           "steady_window_rev": f"{p.window.start:.3g}-{p.window.end:.3g}" if p else "",
+           "S_last_mean": float(np.mean(col("S_last"))), "ke_mean_J": ke, "ke_se_J": ke_se,
            "overlap_mean_rel": float(np.nanmean(col("overlap_mean_rel"))) if x.case == "dry" else math.nan,
            "overlap_max_rel": float(np.nanmax(col("overlap_max_rel"))) if x.case == "dry" else math.nan,
            "bridges_mean": float(np.mean(col("bridges_mean"))),
            "restitution_err_min": e_lo, "restitution_err_max": e_hi,
            "z_rms": math.nan, "z_comb_rms": math.nan, "dS_steady": math.nan, "dS_steady_se": math.nan,
-           "ke_over_ref": math.nan, "within_1se": "", "commit": m[0]["commit"],
+           "welch": "", "ke_over_ref": math.nan, "within_1se": "n/a", "commit": m[0]["commit"],
            "binary_sha256": m[0]["binary_sha256"][:12]}
-    if ref is not None and ref.row:
-        c = compare_to_reference(x.curve, ref.curve)
-        row.update(z_rms=c.z_rms, z_comb_rms=c.z_comb_rms, dS_steady=ss - ref.row["S_steady_mean"],
-                   dS_steady_se=math.sqrt(ref.row["S_steady_se"] ** 2 + (ss_se if np.isfinite(ss_se) else 0.0) ** 2),
-                   ke_over_ref=ke / ref.row["ke_mean_J"],
-                   within_1se="n/a" if not np.isfinite(c.z_rms) else ("yes" if c.within else "no"))
     if ref is x:
-        row.update(z_rms=0.0, z_comb_rms=0.0, dS_steady=0.0, dS_steady_se=ss_se, ke_over_ref=1.0,
-                   within_1se="reference")
+        row.update(z_rms=0.0, z_comb_rms=0.0, dS_steady=0.0, dS_steady_se=row["S_steady_se"],
+                   ke_over_ref=1.0, within_1se="reference")
+    elif ref is not None:
+        e = errors_against(x.stats, ref.stats)
+        row.update(z_rms=e.z_rms, z_comb_rms=e.z_comb_rms, dS_steady=e.d_steady, dS_steady_se=e.d_steady_se,
+                   welch=e.welch, ke_over_ref=ke / ref.row["ke_mean_J"], within_1se=e.within)
     return row
 
 
@@ -90,9 +95,12 @@ def write_aggregates(study: Study, results: Path, case: str) -> list[SettingSumm
     keys = list(sums[0].row)
     _write_csv(results / f"{case}_settings.csv", keys,
                [[_fmt(s.row[k]) for k in keys] for s in sums])
+    n = min(s.stats.series.x.size for s in sums)
     head = ["revolutions"] + [f"{s.setting.name}_{q}" for s in sums for q in ("mean", "se", "n")]
-    rows = [[_fmt(t)] + [v for s in sums for v in (_fmt(s.curve.mean[i]), _fmt(s.curve.se[i]), str(s.curve.n))]
-            for i, t in enumerate(sums[0].curve.grid)]
+    rows = [[_fmt(sums[0].stats.series.x[i])] +
+            [v for s in sums for v in (_fmt(s.stats.series.mean[i]), _fmt(s.stats.series.se[i]),
+                                       str(int(s.stats.series.n[i])))]
+            for i in range(n)]
     _write_csv(results / f"{case}_S_mean.csv", head, rows)
     return sums
 
@@ -111,17 +119,18 @@ def _write_csv(path: Path, head: list[str], rows: list[list[str]]) -> None:
 
 
 def markdown_table(sums: list[SettingSummary]) -> str:
-    head = ("| setting (dt/t_crit, k_n factor) | k_n [N/m] | dt [s] | members | CPU per member [s] | "
-            "steady S ± SE | ΔS_steady ± SE | z_rms [SE_ref] | z_comb | KE / KE_ref | mean / max overlap / d_small "
-            "| bridges | restitution error (one collision) | within 1 SE |")
+    head = ("| dt / t_crit | k_n factor | k_n [N/m] | dt [s] | members | CPU per member [s] | steady S ± SE "
+            "| ΔS_steady ± SE (95 % CI verdict) | z_rms [SE_ref] | z_comb | KE / KE_ref | mean / max overlap / d_small "
+            "| bridges | restitution error of one collision | within 1 SE |")
     lines = [head, "|" + "---|" * (head.count("|") - 1)]
     for s in sums:
         r = s.row
         ov = (f"{r['overlap_mean_rel']:.2e} / {r['overlap_max_rel']:.2e}" if s.case == "dry" else "-")
         lines.append(
-            f"| {r['dt_over_tcrit']:g}, {r['kn_factor']:g} | {r['kn']:.4g} | {r['dt']:.3g} | {r['members']} | "
+            f"| {r['dt_over_tcrit']:g} | {r['kn_factor']:g} | {r['kn']:.4g} | {r['dt']:.3g} | {r['members']} | "
             f"{r['cpu_s_mean']:.0f} ± {_se(r['cpu_s_se'], 0)} | {r['S_steady_mean']:.4f} ± {_se(r['S_steady_se'], 4)} | "
-            f"{r['dS_steady']:+.4f} ± {_se(r['dS_steady_se'], 4)} | {r['z_rms']:.2f} | {r['z_comb_rms']:.2f} | "
+            f"{r['dS_steady']:+.4f} ± {_se(r['dS_steady_se'], 4)} {('(' + r['welch'] + ')') if r['welch'] else ''} | "
+            f"{r['z_rms']:.2f} | {r['z_comb_rms']:.2f} | "
             f"{r['ke_over_ref']:.3f} | {ov} | {r['bridges_mean']:.0f} | "
             f"{100 * r['restitution_err_min']:+.2f} .. {100 * r['restitution_err_max']:+.2f} % | {r['within_1se']} |")
     return "\n".join(lines)

@@ -1,69 +1,97 @@
-"""Ensemble statistics of S(t): the one place the aggregation and the significance rule live.
+"""Ensemble statistics of a study: drumpost's aggregation and significance rule, plus the
+study's error measure. Members of one setting share their output steps
+(drumpost.ensemble.aggregate_series refuses them otherwise); settings with different dt write
+their frames at other steps but at the same revolutions k * out_every_rev (to the rounding of
+one output interval to whole steps), so settings are compared frame by frame.
 
-    mean S(t), SE(t) = sd(t) / sqrt(n)   over the members of a setting (sample sd, n - 1)
-    z(t) = |mean S(t) - mean S_ref(t)| / SE_ref(t)       error in reference standard errors
-    z_rms = sqrt(mean_t z(t)^2)                          over the output times with SE_ref > 0
+    mean S(t) ± SE(t)        drumpost.ensemble.aggregate_series (SE = spread / sqrt(k))
+    steady S ± SE            drumpost.plateau.ensemble_plateau over the reference's steady
+                             window (drumpost's stage rule on the reference's mean curve)
+    difference, 95 % CI      drumpost.significance.compare (Welch)
+    z(t) = |mean S(t) - mean S_ref(t)| / SE_ref(t),  z_rms = sqrt(mean_t z^2)
 
-Rule: a setting is "within one standard error of the reference" iff z_rms <= 1 (and, reported
-with it, |steady S - steady S_ref| <= SE_ref of the steady S). Two independent ensembles of the
-same setting give z_rms ~ sqrt(1 + SE^2/SE_ref^2) ~ 1.4 on average (the difference of two means
-carries both errors), so the rule is strict; z_comb (difference in its own combined standard
-error) is reported next to it.
+Rule of the study: a setting is "within one standard error of the reference" iff z_rms <= 1
+and |steady S - steady S_ref| <= SE_ref of the steady S. Two ensembles of the same setting give
+z ~ |N(0, 1 + SE^2/SE_ref^2)|, z_rms ~ 1.4 on average; z_comb_rms (the difference in its
+combined SE) and drumpost's Welch verdict are reported with it.
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
+from drumpost.ensemble import EnsembleSeries, aggregate_series
+from drumpost.plateau import Plateau, ensemble_plateau
+from drumpost.significance import Estimate, compare
+from drumpost.stages import Stages
+
+REV_TOLERANCE = 1e-3      # revolutions: frames of two settings with the same index must agree
 
 
 @dataclass
-class EnsembleCurve:
-    grid: np.ndarray       # revolutions
-    mean: np.ndarray
-    se: np.ndarray         # NaN where n < 2
-    n: int
+class SettingStats:
+    series: EnsembleSeries
+    plateau: Plateau | None          # None: fewer than 2 members or too few frames
 
 
-def aggregate_curves(curves: list[np.ndarray], grid: np.ndarray) -> EnsembleCurve:
-    """Mean and standard error across members of S(t) curves ((revolutions, S) rows), each
-    interpolated onto `grid` (members of different dt write frames at slightly different
-    revolutions); grid points outside a member's range are NaN for it."""
-    if not curves:
-        return EnsembleCurve(grid, np.full(grid.shape, np.nan), np.full(grid.shape, np.nan), 0)
-    vals = np.vstack([np.interp(grid, c[:, 0], c[:, 1], left=np.nan, right=np.nan) for c in curves])
-    n = np.sum(np.isfinite(vals), axis=0)
+def member_curves(names: list[str], curves: list[np.ndarray]) -> EnsembleSeries:
+    """curves[j]: rows (step, revolutions, S) of member j."""
+    return aggregate_series(names, [c[:, 0].astype(np.int64) for c in curves], [c[:, 2] for c in curves],
+                            x=[c[:, 1] for c in curves], x_rtol=REV_TOLERANCE)
+
+
+def plateau(series: EnsembleSeries, stages: Stages | None) -> Plateau | None:
+    if len(series.members) < 2:
+        return None
+    return ensemble_plateau(series.members, series.x, series.values, stages)
+
+
+def reference_stages(series: EnsembleSeries) -> Stages | None:
+    from drumpost.stages import detect_stages
+    return detect_stages(series.x, series.mean)
+
+
+@dataclass
+class Errors:
+    z_rms: float
+    z_comb_rms: float
+    d_steady: float
+    d_steady_se: float
+    welch: str
+    within: str              # "yes" / "no" / "n/a"
+
+
+def errors_against(s: SettingStats, ref: SettingStats) -> Errors:
+    a, r = s.series, ref.series
+    n = min(a.x.size, r.x.size)
+    if n == 0 or np.max(np.abs(a.x[:n] - r.x[:n])) > REV_TOLERANCE:
+        raise ValueError("setting and reference frames are not at the same revolutions")
+    ok = np.isfinite(a.mean[:n]) & np.isfinite(r.se[:n]) & (r.se[:n] > 0)
     with np.errstate(invalid="ignore", divide="ignore"):
-        mean = np.nanmean(vals, axis=0) if len(curves) else np.nan
-        sd = np.nanstd(vals, axis=0, ddof=1) if len(curves) > 1 else np.full(grid.shape, np.nan)
-        se = np.where(n > 1, sd / np.sqrt(np.maximum(n, 1)), np.nan)
-    return EnsembleCurve(grid, mean, se, len(curves))
+        diff = np.abs(a.mean[:n] - r.mean[:n])
+        z = diff / r.se[:n]
+        zc = diff / np.sqrt(r.se[:n] ** 2 + np.where(np.isfinite(a.se[:n]), a.se[:n], 0.0) ** 2)
+    z_rms = float(np.sqrt(np.mean(z[ok] ** 2))) if ok.any() else math.nan
+    zc_rms = float(np.sqrt(np.mean(zc[ok] ** 2))) if ok.any() else math.nan
+    if ref.plateau is None:
+        return Errors(z_rms, zc_rms, math.nan, math.nan, "", "n/a")
+    est = s.plateau.estimate if s.plateau else _single(a, ref.plateau)
+    c = compare(est, ref.plateau.estimate)
+    within = "n/a" if not math.isfinite(z_rms) else (
+        "yes" if z_rms <= 1.0 and abs(c.difference) <= ref.plateau.estimate.se else "no")
+    return Errors(z_rms, zc_rms, c.difference, c.se, c.describe("S", "S_ref"), within)
+
+
+def _single(series: EnsembleSeries, ref: Plateau) -> Estimate:
+    """One member: its mean over the reference's window, with no SE (exact)."""
+    mask = (series.x >= ref.window.start - REV_TOLERANCE) & (series.x <= ref.window.end + REV_TOLERANCE)
+    return Estimate.exact(float(np.nanmean(series.values[0, mask])))
 
 
 def mean_se(values: list[float]) -> tuple[float, float]:
-    """Mean and standard error of member values (SE NaN for fewer than 2)."""
+    """Mean and standard error of member values such as CPU time (SE NaN for fewer than 2)."""
     v = np.asarray([x for x in values if np.isfinite(x)], dtype=float)
     if v.size == 0:
-        return float("nan"), float("nan")
-    se = float(np.std(v, ddof=1) / np.sqrt(v.size)) if v.size > 1 else float("nan")
-    return float(v.mean()), se
-
-
-@dataclass
-class Comparison:
-    z: np.ndarray          # per grid point
-    z_rms: float           # in reference standard errors
-    z_comb_rms: float      # in the combined standard error of the difference
-    within: bool           # the rule: z_rms <= 1
-
-
-def compare_to_reference(c: EnsembleCurve, ref: EnsembleCurve) -> Comparison:
-    ok = np.isfinite(c.mean) & np.isfinite(ref.mean) & np.isfinite(ref.se) & (ref.se > 0)
-    with np.errstate(invalid="ignore", divide="ignore"):
-        z = np.abs(c.mean - ref.mean) / ref.se
-        se_c = np.where(np.isfinite(c.se), c.se, 0.0)
-        zc = np.abs(c.mean - ref.mean) / np.sqrt(ref.se ** 2 + se_c ** 2)
-    if not ok.any():
-        return Comparison(z, float("nan"), float("nan"), False)
-    z_rms = float(np.sqrt(np.mean(z[ok] ** 2)))
-    return Comparison(z, z_rms, float(np.sqrt(np.mean(zc[ok] ** 2))), z_rms <= 1.0)
+        return math.nan, math.nan
+    return float(v.mean()), (float(np.std(v, ddof=1) / np.sqrt(v.size)) if v.size > 1 else math.nan)

@@ -1,0 +1,81 @@
+"""The ensemble study's aggregation (benchmarks/ensemblekit): on synthetic member results whose
+ensemble statistics are known in closed form, the error of a setting in reference standard
+errors, the rule "within one standard error" and the choice of the cheapest such setting.
+
+Reference members: S_j(t) = b(t) + a_j with a = (-sigma, 0, +sigma): mean b(t), SE = sigma/sqrt(3)
+at every frame. A setting shifted by delta has z(t) = delta / SE everywhere, so z_rms = delta sqrt(3)
+/ sigma and its steady S differs by delta."""
+from __future__ import annotations
+
+import csv
+import hashlib
+import json
+import math
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+REPO = Path(__file__).resolve().parents[2]
+sys.path.insert(0, str(REPO / "benchmarks"))
+
+from ensemblekit import report                       # noqa: E402
+from ensemblekit.config import Setting, Study        # noqa: E402
+
+SIGMA = 0.01
+SE = SIGMA / math.sqrt(3)
+REVS = np.arange(61) / 30.0
+
+
+def _study() -> Study:
+    return Study(name="synthetic", preset="test", D=0.04, revolutions=2.0, cases=("dry",),
+                 settings=(Setting(0.1, 1.0), Setting(0.2, 1.0), Setting(0.3, 1.0)),
+                 seed_pairs=((10007, 10009), (10037, 10039), (10061, 10067)), steady_from=1.0,
+                 cell=None, frozen={"dry": ""})
+
+
+def _write_member(root: Path, name: str, S: np.ndarray, cpu: float, dt_steps: int) -> None:
+    d = root / name
+    d.mkdir(parents=True)
+    with open(d / "S.csv", "w", newline="") as fh:
+        w = csv.writer(fh)
+        w.writerow(["step", "time", "revolutions", "S"])
+        for k, (rev, s) in enumerate(zip(REVS, S)):
+            w.writerow([k * dt_steps, rev * 20.0, rev, s])
+    (d / "thermo.csv").write_text("step\n0\n")
+    files = {f: hashlib.sha256((d / f).read_bytes()).hexdigest() for f in ("S.csv", "thermo.csv")}
+    res = {"status": "complete", "files": files, "cpu_s": cpu, "ke_mean_J": 1e-6, "kn": 80.0, "dt": 1e-4,
+           "rotation_steps": 60 * dt_steps, "S_last": float(S[-1]), "overlap_mean_rel": 0.003,
+           "overlap_max_rel": 0.04, "bridges_mean": 0.0, "commit": "abc1234", "binary_sha256": "0" * 64}
+    (d / "member.json").write_text(json.dumps(res))
+
+
+@pytest.fixture
+def results(tmp_path: Path) -> Path:
+    base = 0.3 + 0.2 * np.exp(-REVS / 0.15)
+    offsets = (-SIGMA, 0.0, SIGMA)
+    shifts = {"f0.1_k1": 0.0, "f0.2_k1": 0.5 * SE, "f0.3_k1": 2.0 * SE}
+    cpu = {"f0.1_k1": 300.0, "f0.2_k1": 150.0, "f0.3_k1": 100.0}
+    steps = {"f0.1_k1": 400, "f0.2_k1": 200, "f0.3_k1": 133}
+    for setting, delta in shifts.items():
+        for j, a in enumerate(offsets):
+            _write_member(tmp_path, f"dry_{setting}_s{j + 1}", base + a + delta, cpu[setting] + j, steps[setting])
+    return tmp_path
+
+
+def test_error_in_reference_standard_errors_matches_the_closed_form(results: Path) -> None:
+    rows = {s.setting.name: s.row for s in report.summarize(_study(), results, "dry")}
+    assert rows["f0.1_k1"]["within_1se"] == "reference"
+    assert rows["f0.1_k1"]["S_steady_se"] == pytest.approx(SE, rel=1e-6)
+    assert rows["f0.2_k1"]["z_rms"] == pytest.approx(0.5, rel=1e-6)
+    assert rows["f0.3_k1"]["z_rms"] == pytest.approx(2.0, rel=1e-6)
+    assert rows["f0.3_k1"]["dS_steady"] == pytest.approx(2.0 * SE, rel=1e-6)
+    assert rows["f0.3_k1"]["dS_steady_se"] == pytest.approx(math.sqrt(2.0) * SE, rel=1e-6)
+    assert [rows[k]["within_1se"] for k in ("f0.2_k1", "f0.3_k1")] == ["yes", "no"]
+
+
+def test_rule_picks_the_cheapest_setting_within_one_standard_error(results: Path) -> None:
+    sums = report.summarize(_study(), results, "dry")
+    text = report.choice(sums, complete=True)
+    assert "dt = 0.2 t_crit" in text and "151 CPU s" in text

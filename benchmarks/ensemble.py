@@ -46,7 +46,8 @@ def write_reports(study: Study, paths: Paths, figures: Path | None, log=None) ->
         if not sums:
             continue
         complete = all(s.row["members"] == len(study.seed_pairs) for s in sums) and len(sums) == len(study.settings)
-        text = (f"{study.name}, {case}: {report.choice(sums, complete)}\n\n" + report.markdown_table(sums) + "\n")
+        text = (f"{study.name}, {case}: {report.choice(sums, complete)}\n\n" + report.markdown_table(sums) + "\n\n"
+                + report.caption(sums, study) + "\n")
         (paths.results / f"{case}_table.md").write_text(text)
         report.dump_json(sums, paths.results / f"{case}_settings.json")
         if figures is not None:

@@ -123,6 +123,12 @@ def ladder_markdown(path: Path) -> str:
     return "\n".join(out)
 
 
+def ensemble_markdown(study: str, case: str) -> str:
+    """The table that benchmarks/ensemble.py writes for a study and case (its rule's verdict first)."""
+    path = REPO / "benchmarks" / "results" / "ensemble" / study / f"{case}_table.md"
+    return path.read_text().strip() if path.exists() else "(no finished member yet)"
+
+
 def _scene_short(s: str) -> str:
     return s.replace("full drum, ", "").replace(" (paper)", "")
 
@@ -141,6 +147,8 @@ TABLES: dict[str, Callable[[], str]] = {
     "bench-duration": lambda: duration(json.loads(RESULTS.read_text())),
     "ladder-dry": lambda: ladder_markdown(FIGURES / "accuracy_ladder.csv"),
     "ladder-wet": lambda: ladder_markdown(FIGURES / "accuracy_ladder_wet.csv"),
+    "ensemble-dtkn60-dry": lambda: ensemble_markdown("dtkn60", "dry"),
+    "ensemble-dtkn60-wet": lambda: ensemble_markdown("dtkn60", "wet"),
 }
 
 

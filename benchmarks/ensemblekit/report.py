@@ -151,5 +151,27 @@ def choice(sums: list[SettingSummary], complete: bool) -> str:
             f"k_n x {best.row['kn_factor']:g} ({best.row['cpu_s_mean']:.0f} CPU s per member)")
 
 
+def _cpu_model() -> str:
+    try:
+        for line in open("/proc/cpuinfo"):
+            if line.startswith("model name"):
+                return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    return "unknown CPU"
+
+
+def caption(sums: list[SettingSummary], study: Study) -> str:
+    """When, where and with what the members were made."""
+    import os
+    done = sorted(r["finished_utc"] for s in sums for r in s.members)
+    commits = sorted({r["commit"] for s in sums for r in s.members})
+    case = sums[0].case
+    return (f"*{sum(len(s.members) for s in sums)} members finished {done[0][:16]}Z to {done[-1][:16]}Z on "
+            f"{_cpu_model()} ({os.cpu_count()} cores, shared; CPU time = user + sys of one LIGGGHTS process), "
+            f"cases and binary of commit {', '.join(commits)}; "
+            f"`benchmarks/ensemble.py run {study.name} --case {case}`.*")
+
+
 def dump_json(sums: list[SettingSummary], path: Path) -> None:
     path.write_text(json.dumps([s.row for s in sums], indent=1, default=float) + "\n")

@@ -34,7 +34,8 @@ interval is below 0, "resolved: A > B" when above, else "not resolved". A fixed 
 :meth:`Estimate.exact` value (SE 0, ν infinite).
 
 The Student t quantile is computed here (regularized incomplete beta function by its continued
-fraction, Press et al., Numerical Recipes, 3rd ed., §6.4) so that drumpost needs no scipy at run time.
+fraction, Press et al., Numerical Recipes, 3rd ed., §6.4) so that drumpost needs no scipy at
+run time.
 """
 from __future__ import annotations
 
@@ -48,7 +49,8 @@ import numpy as np
 from .errors import DrumpostError, OptionError
 
 __all__ = ["Estimate", "Comparison", "time_average", "ensemble_mean", "compare",
-           "combine_members", "autocovariance", "integrated_autocorrelation_time", "t_quantile", "t_cdf",
+           "combine_members", "autocovariance", "integrated_autocorrelation_time", "t_quantile",
+           "t_cdf",
            "SOKAL_C", "CONFIDENCE", "MIN_FRAMES", "RESOLVED_LESS", "RESOLVED_GREATER",
            "NOT_RESOLVED"]
 

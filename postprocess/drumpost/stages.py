@@ -5,8 +5,9 @@ Rule (documented in docs/postprocessing.md; all thresholds are options):
 1. S is smoothed with a centred moving average over ``window`` points (shrinking at the ends).
 2. Plateau: S_ss = median of the raw S over the final ``tail`` fraction of the x range (at least
    3 points); noise = standard deviation of the raw S there; band = max(``band_min``, 3 noise).
-3. End of fast mixing x1: after the steepest fall of the smoothed curve (largest -dS/dx), the first
-   point where -dS/dx falls below ``slope_fraction`` (0.25) of that peak.
+3. End of fast mixing x1: after the steepest fall of the smoothed curve (largest -dS/dx, searched
+   where the smoothing window is complete: at the ends it shrinks to the raw frame noise), the
+   first point where -dS/dx falls below ``slope_fraction`` (0.25) of that peak.
 4. Start of the steady state x2: the first point from which the smoothed S stays within
    S_ss +/- band to the end (and not before x1).
 5. The competition stage is [x1, x2). Its character: ``fall`` = S(x1) - S_ss (the slower decrease
@@ -83,7 +84,10 @@ def detect_stages(x: np.ndarray, S: np.ndarray, window: int = 5, tail: float = 0
     S_ss = float(np.median(S[tail_idx]))
     band = max(band_min, 3.0 * float(np.std(S[tail_idx])))
     rate = -np.gradient(s, x)
-    j_peak = int(np.argmax(rate))
+    # steepest fall among the points with the whole smoothing window (rule 3)
+    half = window // 2
+    inner = slice(half, x.size - half) if x.size > 2 * half + 2 else slice(0, x.size)
+    j_peak = inner.start + int(np.argmax(rate[inner]))
     peak = float(rate[j_peak])
     after = np.nonzero(rate[j_peak:] < slope_fraction * peak)[0]
     j1 = j_peak + int(after[0]) if after.size else x.size - 1

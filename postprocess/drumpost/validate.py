@@ -8,42 +8,24 @@ Metrics against a reference: RMS of (S_run - S_ref) at the reference abscissae i
 range (run linearly interpolated); plateau difference S_ss,run - S_ss,ref (plateaus by
 :mod:`drumpost.stages`); the start of the steady state of both.
 
-Qualitative checks (Gao et al. 2011, section 4, Fig. 6):
-
-- ``S0``: the first S is within ``tol_s0`` (0.05) of 0.5 (fully separated, 1:1 volume ratio);
-- ``fast fall``: the fast-mixing stage removes at least half of the total drop S0 - S_ss, and
-  ends in the first half of the record;
-- ``plateau``: the steady state is reached (stages rule);
-- ``wet < dry`` (when a dry and a wet run are given): S_ss,wet < S_ss,dry;
-- informative, not pass/fail: dry shows a further slow fall after the fast stage, wet a slight rise.
+The paper's qualitative findings (S0, fast fall, plateau, competition stage, wet < dry) are
+checked by :mod:`drumpost.findings` (re-exported here), every comparison by the rule of
+:mod:`drumpost.significance`.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
 from pathlib import Path
-from typing import Dict, List, Optional, Sequence
+from typing import Dict, List
 
 import numpy as np
 
 from .errors import DrumpostError, PathLike
+from .findings import Check, Group, paper_checks, qualitative_checks
 from .series import Series
-from .stages import Stages, detect_stages
+from .stages import detect_stages
 
-__all__ = ["Check", "read_reference", "compare_to_reference", "qualitative_checks"]
-
-
-@dataclass
-class Check:
-    name: str
-    run: str
-    passed: Optional[bool]  # None = informative only
-    value: str
-    criterion: str
-
-    def as_dict(self) -> Dict[str, object]:
-        return {"check": self.name, "run": self.run,
-                "result": {True: "pass", False: "FAIL", None: "info"}[self.passed],
-                "value": self.value, "criterion": self.criterion}
+__all__ = ["Check", "Group", "read_reference", "compare_to_reference", "qualitative_checks",
+           "paper_checks"]
 
 
 def read_reference(path: PathLike) -> Dict[str, np.ndarray]:
@@ -98,47 +80,3 @@ def compare_to_reference(run: Series, ref: Dict[str, np.ndarray]) -> Dict[str, f
     out["steady_start_reference"] = st_ref.x_steady_start if st_ref else float("nan")
     return out
 
-
-def _is(label: str, word: str) -> bool:
-    return word in label.lower()
-
-
-def qualitative_checks(runs: Sequence[Series], tol_s0: float = 0.05,
-                       stages: Optional[Sequence[Optional[Stages]]] = None) -> List[Check]:
-    checks: List[Check] = []
-    found: Dict[str, Stages] = {}
-    for k, run in enumerate(runs):
-        x, _ = run.x()
-        S = run.array("S")
-        st = stages[k] if stages is not None else detect_stages(x, S)
-        if st is None:
-            checks.append(Check("enough frames", run.label, False, f"{S.size} frames",
-                                ">= 5 frames for the stage rule"))
-            continue
-        checks.append(Check("S0", run.label, abs(st.S0 - 0.5) <= tol_s0, f"S0 = {st.S0:.4f}",
-                            f"abs(S0 - 0.5) <= {tol_s0} (fully separated start, 1:1 volumes)"))
-        drop = st.S0 - st.S_steady
-        j1 = int(np.searchsorted(x, st.x_fast_end))
-        fast_drop = st.S0 - float(S[min(j1, S.size - 1)])
-        half = x[0] + 0.5 * (x[-1] - x[0])
-        ok = drop > 0 and fast_drop >= 0.5 * drop and st.x_fast_end <= half
-        checks.append(Check("fast fall", run.label, bool(ok),
-                            f"fast stage ends at {st.x_fast_end:.3g}, removes "
-                            f"{(fast_drop / drop if drop > 0 else float('nan')):.0%} of the drop",
-                            ">= 50 % of S0 - S_ss in the fast stage, ending in the first half"))
-        checks.append(Check("plateau", run.label, st.steady_reached,
-                            f"S_ss = {st.S_steady:.4f} +/- {st.band:.3f} from "
-                            f"{st.x_steady_start:.3g}", "stays in the band over the final "
-                            "window"))
-        checks.append(Check("competition stage", run.label, None,
-                            f"further fall {st.fall_in_competition:.3f}, rise "
-                            f"{st.rise_in_competition:.3f}",
-                            "the paper: dry falls slowly further, wet rises slightly"))
-        for word in ("dry", "wet"):
-            if _is(run.label, word) and word not in found:
-                found[word] = st
-    if "dry" in found and "wet" in found:
-        d, w = found["dry"].S_steady, found["wet"].S_steady
-        checks.append(Check("wet < dry", "dry vs wet", w < d, f"S_wet = {w:.4f}, S_dry = {d:.4f}",
-                            "steady S_wet < S_dry (Gao et al. 2011, Fig. 6)"))
-    return checks

@@ -142,7 +142,9 @@ def test_report_on_dry_and_wet_runs(tmp_path: Path):
                  "force_distribution.png"):
         assert (out / name).is_file(), name
     md = (out / "summary.md").read_text()
-    assert "| wet < dry | dry vs wet | pass |" in md  # the wet run was built to mix more
+    # 8 frames: the steady stages hold fewer than 5 frames, too few for a plateau mean with an
+    # uncertainty, so the comparison cannot be resolved (an ensemble report test resolves it)
+    assert "| wet < dry | dry vs wet | not resolved |" in md
     stats = {r["label"]: r for r in read_rows(out / "force_stats.csv")}
     # 199 pairs k = 0..198, those with k % 3 == 0 separated (delta < 0): 67 bridges, 132 contacts
     assert int(stats["dry"]["n_contacts"]) == 132 and int(stats["dry"]["n_bridges"]) == 67

@@ -133,3 +133,12 @@ def test_seed_like_curves_pass_the_qualitative_checks_and_violations_fail():
     slow = piecewise(X, [(0, 0.5), (6, 0.2)])
     res = {c.name: c.passed for c in qualitative_checks([series("dry", slow)])}
     assert res["plateau"] is False and res["fast fall"] is False
+
+
+def test_noise_in_the_last_frames_does_not_move_the_fast_stage_to_the_end():
+    # the smoothing window shrinks to one frame at the ends, so a noisy last step can be steeper
+    # than the real fall; rule 3 searches the steepest fall where the window is complete
+    S = piecewise(X, [(0, 0.5), (1, 0.2), (6, 0.2)])
+    S[-2:] = [0.24, 0.16]  # a jump of -0.08 over 0.05 rev = -1.6 / rev, 5x the fall's slope
+    st = detect_stages(X, S)
+    assert st.x_fast_end == pytest.approx(1.0, abs=0.15)

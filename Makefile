@@ -2,7 +2,8 @@
 #   make deps     install missing Debian packages (apt-get; needs root or sudo)
 #   make build    LIGGGHTS 3.8.0 with the pack's models -> build/liggghts, build/liquid-bridge
 #   make venv     project Python venv (.venv) with the postprocessing package
-#   make test     build + the whole suite (ctest for C++, pytest for the rest)
+#   make lint     style checks (ruff on the Python package and its tests)
+#   make test     build + lint + the whole suite (ctest for C++, pytest for the rest)
 #   make demo     build + the demo drum, dry and wet, + figures
 SHELL := /bin/bash
 BUILD ?= build
@@ -20,7 +21,7 @@ export LIQUID_BRIDGE_BIN := $(abspath $(BUILD))/liquid-bridge
 DEB_PACKAGES := build-essential cmake patch xz-utils libopenmpi-dev openmpi-bin libvtk9-dev \
                 libjpeg-dev libgtest-dev python3-venv valgrind
 
-.PHONY: all deps build venv test test-cpp test-python demo bench clean
+.PHONY: all deps build venv lint lint-python test test-cpp test-python demo bench clean
 all: build
 
 deps:
@@ -48,7 +49,19 @@ venv: $(VENV)/.installed
 test-cpp: build
 	cd $(BUILD) && ctest --output-on-failure -j$(JOBS)
 
-test-python: build venv
+# `make lint` runs every checker in LINT_TARGETS; a new checker is one more target added there.
+LINT_TARGETS := lint-python
+RUFF := $(VENV)/bin/ruff
+RUFF_CONFIG := --config postprocess/pyproject.toml
+PY_LINT_PATHS := postprocess tests/python
+
+lint: $(LINT_TARGETS)
+
+lint-python: venv
+	$(RUFF) check $(RUFF_CONFIG) $(PY_LINT_PATHS)
+	$(RUFF) format --check $(RUFF_CONFIG) $(PY_LINT_PATHS)
+
+test-python: build venv lint
 	$(VENV)/bin/pytest -q tests
 
 test: test-cpp test-python

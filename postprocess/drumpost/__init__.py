@@ -5,4 +5,5 @@ Modules by responsibility: :mod:`dumpio` (text dumps), :mod:`particles`, :mod:`p
 :mod:`stages`, :mod:`pattern`, :mod:`forces`, :mod:`plots`, :mod:`animate`, :mod:`validate`,
 :mod:`report`, :mod:`writers`, :mod:`cli`.
 """
+
 __version__ = "0.1.0"

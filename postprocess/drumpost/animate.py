@@ -1,4 +1,5 @@
 """Animation of a run's cross-section (GIF through pillow; MP4 when ffmpeg is installed)."""
+
 from __future__ import annotations
 
 from pathlib import Path
@@ -20,10 +21,19 @@ from .species import SpeciesSpec
 __all__ = ["make_animation"]
 
 
-def make_animation(paths: Sequence[PathLike], out: PathLike, species: SpeciesSpec = SpeciesSpec(),
-                   geometry: DrumGeometry = DrumGeometry(), time_axis: Optional[TimeAxis] = None,
-                   fps: float = 5.0, every: int = 1, dpi: int = 80, title: str = "",
-                   cell: float = 0.02, progress: bool = True) -> int:
+def make_animation(
+    paths: Sequence[PathLike],
+    out: PathLike,
+    species: SpeciesSpec = SpeciesSpec(),
+    geometry: DrumGeometry = DrumGeometry(),
+    time_axis: Optional[TimeAxis] = None,
+    fps: float = 5.0,
+    every: int = 1,
+    dpi: int = 80,
+    title: str = "",
+    cell: float = 0.02,
+    progress: bool = True,
+) -> int:
     """Write one picture per frame (every ``every``-th) to ``out``; returns the frame count.
 
     Frames are drawn and written one at a time, so memory does not grow with the run length.

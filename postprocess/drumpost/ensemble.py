@@ -19,6 +19,7 @@ Example (arrays in, arrays out)::
     agg = aggregate_series(["s1", "s2", "s3"], [steps1, steps2, steps3], [S1, S2, S3])
     agg.mean, agg.se, agg.interval(0.95)   # arrays on agg.steps
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -64,13 +65,17 @@ def common_schedule(names: Sequence[str], steps: Sequence[Sequence[int]]) -> np.
             continue
         m = min(a.size, ref.size)
         diff = np.nonzero(a[:m] != ref[:m])[0]
-        where = (f"step {int(a[diff[0]])} where {names[0]} has {int(ref[diff[0]])}" if diff.size
-                 else f"{'ends' if a.size < ref.size else 'goes on'} after step {int(a[m - 1])}")
+        where = (
+            f"step {int(a[diff[0]])} where {names[0]} has {int(ref[diff[0]])}"
+            if diff.size
+            else f"{'ends' if a.size < ref.size else 'goes on'} after step {int(a[m - 1])}"
+        )
         bad.append(f"{name} ({_describe(a)}; first difference: {where})")
     if bad:
         raise ScheduleMismatchError(
             f"ensemble members must share one output schedule; {names[0]} has {_describe(ref)}, "
-            f"differing: {'; '.join(bad)}")
+            f"differing: {'; '.join(bad)}"
+        )
     return ref
 
 
@@ -89,15 +94,19 @@ class EnsembleSeries:
 
     def interval(self, confidence: float = CONFIDENCE) -> Tuple[np.ndarray, np.ndarray]:
         """Lower and upper bound of the confidence interval of the mean at each step."""
-        t = np.array([t_quantile(0.5 + confidence / 2, k - 1) if k >= 2 else np.nan
-                      for k in self.n])
+        t = np.array(
+            [t_quantile(0.5 + confidence / 2, k - 1) if k >= 2 else np.nan for k in self.n]
+        )
         return self.mean - t * self.se, self.mean + t * self.se
 
 
-def aggregate_series(names: Sequence[str], steps: Sequence[Sequence[int]],
-                     values: Sequence[Sequence[float]],
-                     x: Optional[Sequence[Sequence[float]]] = None,
-                     x_rtol: float = 1e-6) -> EnsembleSeries:
+def aggregate_series(
+    names: Sequence[str],
+    steps: Sequence[Sequence[int]],
+    values: Sequence[Sequence[float]],
+    x: Optional[Sequence[Sequence[float]]] = None,
+    x_rtol: float = 1e-6,
+) -> EnsembleSeries:
     """Mean S(t) ± SE(t) across members on their common schedule (see the module docstring).
 
     ``values[j]`` are member j's S at ``steps[j]`` (NaN: no S in that frame); optional ``x[j]``
@@ -120,7 +129,8 @@ def aggregate_series(names: Sequence[str], steps: Sequence[Sequence[int]],
         if off.size:
             raise ScheduleMismatchError(
                 "members share the steps but not the time axis (different time step or "
-                f"rotation period?): {', '.join(names[i] for i in off)} differ from {names[0]}")
+                f"rotation period?): {', '.join(names[i] for i in off)} differ from {names[0]}"
+            )
         xs = X[0]
     ok = np.isfinite(V)
     n = ok.sum(axis=0)
@@ -130,4 +140,3 @@ def aggregate_series(names: Sequence[str], steps: Sequence[Sequence[int]],
         spread = np.where(n >= 2, np.sqrt(dev2 / np.maximum(n - 1, 1)), np.nan)
         se = spread / np.sqrt(np.where(n >= 2, n, np.nan))
     return EnsembleSeries(tuple(names), grid, xs, V, mean, spread, se, n)
-

@@ -3,6 +3,7 @@
 Every reader error names the file and, where it makes sense, the 1-based line number,
 so a user can open the file at the offending place.
 """
+
 from __future__ import annotations
 
 from pathlib import Path

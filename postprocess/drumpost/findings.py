@@ -27,6 +27,7 @@ Results: ``pass`` (resolved in the paper's direction), ``FAIL`` (resolved agains
 criterion without uncertainty violated), ``not resolved`` (within the uncertainty, or no
 uncertainty can be given), ``info``.
 """
+
 from __future__ import annotations
 
 import math
@@ -38,12 +39,26 @@ import numpy as np
 from .errors import DrumpostError
 from .plateau import Plateau, ensemble_plateau, plateau_estimate
 from .series import Series
-from .significance import (CONFIDENCE, MIN_FRAMES, Comparison, Estimate, compare,
-                           ensemble_mean, time_average)
+from .significance import (
+    CONFIDENCE,
+    MIN_FRAMES,
+    Comparison,
+    Estimate,
+    compare,
+    ensemble_mean,
+    time_average,
+)
 from .stages import Stages, detect_stages
 
-__all__ = ["Check", "Group", "MemberFindings", "GroupFindings", "qualitative_checks",
-           "group_findings", "groups_of"]
+__all__ = [
+    "Check",
+    "Group",
+    "MemberFindings",
+    "GroupFindings",
+    "qualitative_checks",
+    "group_findings",
+    "groups_of",
+]
 
 
 @dataclass
@@ -62,8 +77,13 @@ class Check:
         return "pass" if self.passed else "FAIL"
 
     def as_dict(self) -> Dict[str, object]:
-        return {"check": self.name, "run": self.run, "result": self.result,
-                "value": self.value, "criterion": self.criterion}
+        return {
+            "check": self.name,
+            "run": self.run,
+            "result": self.result,
+            "value": self.value,
+            "criterion": self.criterion,
+        }
 
 
 @dataclass
@@ -75,11 +95,13 @@ class Group:
     stages: Optional[List[Optional[Stages]]] = None  # per member; detected when None
 
 
-def groups_of(runs: Sequence[Series], stages: Optional[Sequence[Optional[Stages]]] = None
-              ) -> List[Group]:
+def groups_of(
+    runs: Sequence[Series], stages: Optional[Sequence[Optional[Stages]]] = None
+) -> List[Group]:
     """Every run its own group."""
-    return [Group(r.label, [r], None if stages is None else [stages[k]])
-            for k, r in enumerate(runs)]
+    return [
+        Group(r.label, [r], None if stages is None else [stages[k]]) for k, r in enumerate(runs)
+    ]
 
 
 @dataclass
@@ -133,7 +155,7 @@ def _member(run: Series, stages: Optional[Stages], confidence: float) -> MemberF
     j1 = min(int(np.searchsorted(x, st.x_fast_end)), S.size - 1)
     if drop > 0:
         q = (st.S0 - float(S[j1])) / drop
-        se = math.sqrt(P.spread ** 2 + (q * P.se) ** 2) / drop
+        se = math.sqrt(P.spread**2 + (q * P.se) ** 2) / drop
         m.fast_share = Estimate(q, se, P.dof, P.n, "derived", warning=P.warning)
         m.fast = compare(m.fast_share, Estimate.exact(0.5), confidence)
     else:
@@ -142,9 +164,11 @@ def _member(run: Series, stages: Optional[Stages], confidence: float) -> MemberF
     if comp.sum() >= MIN_FRAMES:
         m.competition = compare(_trend_mean(x[comp], S[comp]), P, confidence)
     else:
-        m.notes["competition"] = (f"competition stage [{st.x_fast_end:.3g}, "
-                                  f"{st.x_steady_start:.3g}) holds {int(comp.sum())} frames "
-                                  f"(>= {MIN_FRAMES})")
+        m.notes["competition"] = (
+            f"competition stage [{st.x_fast_end:.3g}, "
+            f"{st.x_steady_start:.3g}) holds {int(comp.sum())} frames "
+            f"(>= {MIN_FRAMES})"
+        )
     return m
 
 
@@ -180,14 +204,18 @@ def group_findings(group: Group, confidence: float = CONFIDENCE) -> GroupFinding
 
 def _ensemble_plateau(group: Group) -> Plateau:
     from .ensemble import aggregate_series
-    agg = aggregate_series([r.label for r in group.members],
-                           [r.array("step") for r in group.members],
-                           [r.array("S") for r in group.members],
-                           x=[r.x()[0] for r in group.members])
+
+    agg = aggregate_series(
+        [r.label for r in group.members],
+        [r.array("step") for r in group.members],
+        [r.array("S") for r in group.members],
+        x=[r.x()[0] for r in group.members],
+    )
     return ensemble_plateau(list(agg.members), agg.x, agg.values)
 
 
 # --- checks ------------------------------------------------------------------------------------
+
 
 def _expect(label: str) -> int:
     """Direction the paper finds for the competition stage: +1 dry falls further, -1 wet rises."""
@@ -217,10 +245,16 @@ def _check_s0(g: GroupFindings, tol: float) -> Check:
     s0 = [float(m.S[0]) for m in g.members if m.S.size]
     ok = [abs(v - 0.5) <= tol for v in s0]
     if not g.ensemble:
-        return Check("S0", g.label, bool(ok and ok[0]), f"S0 = {s0[0]:.4f}" if s0 else
-                     "no frames", crit)
-    return Check("S0", g.label, bool(ok) and all(ok), f"S0 {min(s0):.4f}..{max(s0):.4f}; "
-                 f"{sum(ok)}/{len(g.members)} members within", crit)
+        return Check(
+            "S0", g.label, bool(ok and ok[0]), f"S0 = {s0[0]:.4f}" if s0 else "no frames", crit
+        )
+    return Check(
+        "S0",
+        g.label,
+        bool(ok) and all(ok),
+        f"S0 {min(s0):.4f}..{max(s0):.4f}; {sum(ok)}/{len(g.members)} members within",
+        crit,
+    )
 
 
 def _first_half(m: MemberFindings) -> bool:
@@ -234,17 +268,31 @@ def _check_fast(g: GroupFindings) -> Check:
     where = f"fast stage ends at {min(ends):.3g}" + (f"..{max(ends):.3g}" if g.ensemble else "")
     late = [m.label for m in ms if not _first_half(m)]
     if late:
-        return Check("fast fall", g.label, False, f"{where}: after the first half of the record"
-                     + (f" ({', '.join(late)})" if g.ensemble else ""), crit)
+        return Check(
+            "fast fall",
+            g.label,
+            False,
+            f"{where}: after the first half of the record"
+            + (f" ({', '.join(late)})" if g.ensemble else ""),
+            crit,
+        )
     if g.fast_share is None:
         notes = [v for m in ms for v in m.notes.values()]
         no_drop = any("no drop" in v for v in notes)
-        return Check("fast fall", g.label, False if no_drop else None,
-                     f"{where}; {notes[0] if notes else 'no plateau'}", crit, resolved=no_drop)
+        return Check(
+            "fast fall",
+            g.label,
+            False if no_drop else None,
+            f"{where}; {notes[0] if notes else 'no plateau'}",
+            crit,
+            resolved=no_drop,
+        )
     q = g.fast_share
     c = compare(q, Estimate.exact(0.5))
-    value = (f"{where}, removes {q.mean:.1%} ± {q.se:.1%} (SE) of the drop; share - 0.5: "
-             f"{c.confidence:.0%} CI [{c.low:+.3f}, {c.high:+.3f}]")
+    value = (
+        f"{where}, removes {q.mean:.1%} ± {q.se:.1%} (SE) of the drop; share - 0.5: "
+        f"{c.confidence:.0%} CI [{c.low:+.3f}, {c.high:+.3f}]"
+    )
     if g.ensemble:
         value += f"; {_frac(ms, _fast_ok)} pass alone"
     return Check("fast fall", g.label, value=value, criterion=crit, **_verdict(c, 1))
@@ -261,8 +309,10 @@ def _check_plateau(g: GroupFindings) -> Check:
     if P.kind == "time average":
         value += f", τ = {P.tau:.1f} frames, frame fluctuation {P.spread:.3f}"
     else:
-        value += (f", member spread {P.spread:.3f}; steady: "
-                  f"{_frac(g.members, lambda m: bool(m.stages and m.stages.steady_reached))}")
+        value += (
+            f", member spread {P.spread:.3f}; steady: "
+            f"{_frac(g.members, lambda m: bool(m.stages and m.stages.steady_reached))}"
+        )
     if P.warning:
         value += f" (warning: {P.warning})"
     return Check("plateau", g.label, w.steady_reached, value, crit)
@@ -270,36 +320,57 @@ def _check_plateau(g: GroupFindings) -> Check:
 
 def _check_competition(g: GroupFindings) -> Check:
     want = _expect(g.label)
-    crit = {1: "paper: dry falls further after the fast stage: mean S over [x1, x2) > P",
-            -1: "paper: wet rises slightly after the fast stage: mean S over [x1, x2) < P",
-            0: "mean S over [x1, x2) against P (paper: dry falls further, wet rises)"}[want]
+    crit = {
+        1: "paper: dry falls further after the fast stage: mean S over [x1, x2) > P",
+        -1: "paper: wet rises slightly after the fast stage: mean S over [x1, x2) < P",
+        0: "mean S over [x1, x2) against P (paper: dry falls further, wet rises)",
+    }[want]
     if g.ensemble:
         if g.competition is None:
-            return Check("competition stage", g.label, None, "fewer than 2 members with a "
-                         "competition stage of >= 5 frames", crit, resolved=want == 0)
+            return Check(
+                "competition stage",
+                g.label,
+                None,
+                "fewer than 2 members with a competition stage of >= 5 frames",
+                crit,
+                resolved=want == 0,
+            )
         c = compare(g.competition, Estimate.exact(0.0))
-        frac = _frac(g.members, lambda m: m.competition is not None and
-                     m.competition.sign == (want or 1))
-        value = (f"mean over members of (S[x1, x2) - P) = {c.text('S_comp', 'P')}; "
-                 f"{frac} {'show it alone' if want else 'resolved above P'}")
-        return Check("competition stage", g.label, value=value, criterion=crit,
-                     **_verdict(c, want))
+        frac = _frac(
+            g.members, lambda m: m.competition is not None and m.competition.sign == (want or 1)
+        )
+        value = (
+            f"mean over members of (S[x1, x2) - P) = {c.text('S_comp', 'P')}; "
+            f"{frac} {'show it alone' if want else 'resolved above P'}"
+        )
+        return Check("competition stage", g.label, value=value, criterion=crit, **_verdict(c, want))
     m = g.members[0]
     if m.competition is None:
         why = m.notes.get("competition") or next(iter(m.notes.values()), "no plateau")
         return Check("competition stage", g.label, None, why, crit, resolved=want == 0)
-    return Check("competition stage", g.label, value=m.competition.text("S_comp", "P"),
-                 criterion=crit, **_verdict(m.competition, want))
+    return Check(
+        "competition stage",
+        g.label,
+        value=m.competition.text("S_comp", "P"),
+        criterion=crit,
+        **_verdict(m.competition, want),
+    )
 
 
 def _check_wet_dry(dry: GroupFindings, wet: GroupFindings) -> Check:
     crit = "plateau S_wet < S_dry (paper Fig. 6), resolved at 95 %"
     run = f"{dry.label} vs {wet.label}"
     if dry.plateau is None or wet.plateau is None:
-        return Check("wet < dry", run, None, "a plateau mean is missing (see 'plateau')", crit,
-                     resolved=False)
+        return Check(
+            "wet < dry",
+            run,
+            None,
+            "a plateau mean is missing (see 'plateau')",
+            crit,
+            resolved=False,
+        )
     c = compare(wet.plateau.estimate, dry.plateau.estimate)
-    value = (f"S_wet = {c.a.text()}, S_dry = {c.b.text()}; {c.text('S_wet', 'S_dry')}")
+    value = f"S_wet = {c.a.text()}, S_dry = {c.b.text()}; {c.text('S_wet', 'S_dry')}"
     if dry.ensemble or wet.ensemble:
         pw = [m.plateau.estimate.mean for m in wet.members if m.plateau]
         pd = [m.plateau.estimate.mean for m in dry.members if m.plateau]
@@ -310,19 +381,23 @@ def _check_wet_dry(dry: GroupFindings, wet: GroupFindings) -> Check:
     return Check("wet < dry", run, value=value, criterion=crit, **_verdict(c, -1))
 
 
-def paper_checks(groups: Sequence[Group], tol_s0: float = 0.05,
-                 confidence: float = CONFIDENCE):
+def paper_checks(groups: Sequence[Group], tol_s0: float = 0.05, confidence: float = CONFIDENCE):
     """(findings per group, checks) for the groups (module docstring)."""
     found = [group_findings(g, confidence) for g in groups]
     checks: List[Check] = []
     for g in found:
         if all(m.stages is None for m in g.members):
-            checks.append(Check("enough frames", g.label, False,
-                                f"{max(m.S.size for m in g.members)} frames",
-                                ">= 5 frames for the stage rule"))
+            checks.append(
+                Check(
+                    "enough frames",
+                    g.label,
+                    False,
+                    f"{max(m.S.size for m in g.members)} frames",
+                    ">= 5 frames for the stage rule",
+                )
+            )
             continue
-        checks += [_check_s0(g, tol_s0), _check_fast(g), _check_plateau(g),
-                   _check_competition(g)]
+        checks += [_check_s0(g, tol_s0), _check_fast(g), _check_plateau(g), _check_competition(g)]
     by = {}
     for g in found:
         for word in ("dry", "wet"):
@@ -333,10 +408,14 @@ def paper_checks(groups: Sequence[Group], tol_s0: float = 0.05,
     return found, checks
 
 
-def qualitative_checks(runs: Sequence, tol_s0: float = 0.05,
-                       stages: Optional[Sequence[Optional[Stages]]] = None,
-                       confidence: float = CONFIDENCE) -> List[Check]:
+def qualitative_checks(
+    runs: Sequence,
+    tol_s0: float = 0.05,
+    stages: Optional[Sequence[Optional[Stages]]] = None,
+    confidence: float = CONFIDENCE,
+) -> List[Check]:
     """Checks of runs (each its own group) or of :class:`Group` objects."""
-    groups = list(runs) if runs and all(isinstance(r, Group) for r in runs) else \
-        groups_of(runs, stages)
+    groups = (
+        list(runs) if runs and all(isinstance(r, Group) for r in runs) else groups_of(runs, stages)
+    )
     return paper_checks(groups, tol_s0, confidence)[1]

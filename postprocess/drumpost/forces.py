@@ -1,4 +1,5 @@
-"""Force networks (Gao et al. 2011, Figs. 7, 8): contact-force and liquid-bridge-force chains and statistics.
+"""Force networks (Gao et al. 2011, Figs. 7, 8): contact-force and liquid-bridge-force chains and
+statistics.
 
 Conventions (LIGGGHTS ``compute pair/gran/local``): ``fx fy fz`` is the total pair force on
 particle 1 (contact + cohesion); ``delta = r1 + r2 - |x2 - x1|`` (> 0 overlap). With the unit
@@ -22,6 +23,7 @@ Statistics: coordination number Z = 2 N_contacts / N_particles; f/<f> distributi
 large-large / small-small / large-small contacts; bridges per particle 2 N_bridges / N_particles
 (and the mean of a per-particle bridge-count column when the particle dump has one).
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass, field
@@ -35,8 +37,15 @@ from .pairs import PairFrame
 from .particles import ParticleFrame
 from .species import SpeciesSpec
 
-__all__ = ["Chains", "Networks", "build_networks", "bridge_chains", "bridge_force",
-           "network_stats", "force_histogram"]
+__all__ = [
+    "Chains",
+    "Networks",
+    "build_networks",
+    "bridge_chains",
+    "bridge_force",
+    "network_stats",
+    "force_histogram",
+]
 
 
 @dataclass
@@ -53,10 +62,14 @@ class Chains:
     def n(self) -> int:
         return int(self.force.shape[0])
 
-    def subset(self, mask: np.ndarray) -> "Chains":
-        return Chains(self.p1[mask], self.p2[mask], self.force[mask],
-                      None if self.id1 is None else self.id1[mask],
-                      None if self.id2 is None else self.id2[mask])
+    def subset(self, mask: np.ndarray) -> Chains:
+        return Chains(
+            self.p1[mask],
+            self.p2[mask],
+            self.force[mask],
+            None if self.id1 is None else self.id1[mask],
+            None if self.id2 is None else self.id2[mask],
+        )
 
 
 @dataclass
@@ -75,9 +88,12 @@ def _positions(pairs: PairFrame, particles: Optional[ParticleFrame]):
         raise MissingColumnError(
             "force chains need particle centres: the pair dump has no 'pos' values, so it needs "
             "'id' values and a particle dump with an 'id' column at the same step",
-            pairs.source, pairs.header_line)
-    return _lookup(particles, pairs.values["id1"], pairs), _lookup(particles,
-                                                                   pairs.values["id2"], pairs)
+            pairs.source,
+            pairs.header_line,
+        )
+    return _lookup(particles, pairs.values["id1"], pairs), _lookup(
+        particles, pairs.values["id2"], pairs
+    )
 
 
 def _index_of(particles: ParticleFrame, ids: np.ndarray, pairs: PairFrame) -> np.ndarray:
@@ -91,7 +107,10 @@ def _index_of(particles: ParticleFrame, ids: np.ndarray, pairs: PairFrame) -> np
         bad = want[sid[k] != want] if len(sid) else want
         raise MissingColumnError(
             f"pair dump refers to particle id {int(bad[0])} that is not in the particle dump "
-            f"{particles.source} (step {particles.step})", pairs.source, pairs.header_line)
+            f"{particles.source} (step {particles.step})",
+            pairs.source,
+            pairs.header_line,
+        )
     return order[k]
 
 
@@ -101,8 +120,11 @@ def _ids_to_index(particles: ParticleFrame, ids: np.ndarray) -> np.ndarray:
     sid = particles.ids[order]
     k = np.clip(np.searchsorted(sid, ids), 0, max(len(sid) - 1, 0))
     if len(sid) == 0 or np.any(sid[k] != ids):
-        raise MissingColumnError("a contact refers to a particle id that is not in the particle "
-                                 f"dump (step {particles.step})", particles.source)
+        raise MissingColumnError(
+            "a contact refers to a particle id that is not in the particle "
+            f"dump (step {particles.step})",
+            particles.source,
+        )
     return order[k]
 
 
@@ -130,13 +152,19 @@ def bridge_force(pairs: PairFrame, bridge_column: Optional[str]) -> Optional[np.
         raise MissingColumnError(
             f"bridge-force value(s) {missing or bridge_column!r} not in the pair dump; it "
             f"provides [{' '.join(pairs.values)}] (name history values with --history-names)",
-            pairs.source, pairs.header_line)
+            pairs.source,
+            pairs.header_line,
+        )
     return np.sum([pairs.values[n] for n in names], axis=0)
 
 
-def build_networks(pairs: PairFrame, particles: Optional[ParticleFrame] = None,
-                   geometry: DrumGeometry = DrumGeometry(), bridge_column: Optional[str] = None,
-                   measure: str = "normal") -> Networks:
+def build_networks(
+    pairs: PairFrame,
+    particles: Optional[ParticleFrame] = None,
+    geometry: DrumGeometry = DrumGeometry(),
+    bridge_column: Optional[str] = None,
+    measure: str = "normal",
+) -> Networks:
     """Split a pair frame into contact chains and bridge chains (see module docstring)."""
     if measure not in ("normal", "total"):
         raise OptionError(f"contact force measure must be 'normal' or 'total', got {measure!r}")
@@ -155,12 +183,16 @@ def build_networks(pairs: PairFrame, particles: Optional[ParticleFrame] = None,
     elif pairs.has("fnx", "fny", "fnz"):
         F = pairs.vec("fnx", "fny", "fnz")
         if measure == "total":
-            raise MissingColumnError("measure 'total' needs the 'force' values", pairs.source,
-                                     pairs.header_line)
+            raise MissingColumnError(
+                "measure 'total' needs the 'force' values", pairs.source, pairs.header_line
+            )
     else:
-        raise MissingColumnError("force chains need 'force' or 'force_normal' pair values; the "
-                                 f"pair dump provides [{' '.join(pairs.values)}]", pairs.source,
-                                 pairs.header_line)
+        raise MissingColumnError(
+            "force chains need 'force' or 'force_normal' pair values; the "
+            f"pair dump provides [{' '.join(pairs.values)}]",
+            pairs.source,
+            pairs.header_line,
+        )
     Fn = np.einsum("ij,ij->i", F, nrm)
     if pairs.has("fnx", "fny", "fnz"):
         Fn = np.einsum("ij,ij->i", pairs.vec("fnx", "fny", "fnz"), nrm)
@@ -196,9 +228,12 @@ def build_networks(pairs: PairFrame, particles: Optional[ParticleFrame] = None,
     return Networks(contacts, bridges, complete, pairs.step, notes)
 
 
-def bridge_chains(pairs: PairFrame, particles: Optional[ParticleFrame] = None,
-                  geometry: DrumGeometry = DrumGeometry(),
-                  bridge_column: Optional[str] = None) -> Chains:
+def bridge_chains(
+    pairs: PairFrame,
+    particles: Optional[ParticleFrame] = None,
+    geometry: DrumGeometry = DrumGeometry(),
+    bridge_column: Optional[str] = None,
+) -> Chains:
     """All pairs of a separate bridge-force dump as bridge chains (force: the bridge column,
     else the magnitude of the total pair force)."""
     if pairs.n == 0:
@@ -226,18 +261,27 @@ def force_histogram(force: np.ndarray, bins: int = 40, fmax: float = 5.0):
     return edges, dens, mean
 
 
-def network_stats(net: Networks, particles: Optional[ParticleFrame] = None,
-                  species: SpeciesSpec = SpeciesSpec(),
-                  bridge_count_column: Optional[str] = None) -> Dict[str, object]:
+def network_stats(
+    net: Networks,
+    particles: Optional[ParticleFrame] = None,
+    species: SpeciesSpec = SpeciesSpec(),
+    bridge_count_column: Optional[str] = None,
+) -> Dict[str, object]:
     """Scalar statistics of a network (keys documented in docs/postprocessing.md)."""
-    out: Dict[str, object] = {"step": net.step, "n_contacts": net.contacts.n,
-                              "n_bridges": net.bridges.n,
-                              "bridges_complete": net.bridges_complete}
+    out: Dict[str, object] = {
+        "step": net.step,
+        "n_contacts": net.contacts.n,
+        "n_bridges": net.bridges.n,
+        "bridges_complete": net.bridges_complete,
+    }
     if particles is not None:
         npart = particles.n
     else:
-        ids = [c for c in (net.contacts.id1, net.contacts.id2, net.bridges.id1, net.bridges.id2)
-               if c is not None]
+        ids = [
+            c
+            for c in (net.contacts.id1, net.contacts.id2, net.bridges.id1, net.bridges.id2)
+            if c is not None
+        ]
         npart = int(np.unique(np.concatenate(ids)).size) if ids else 0
         out["n_particles_note"] = "particles counted from the pair dump (no particle dump)"
     out["n_particles"] = npart
@@ -252,8 +296,11 @@ def network_stats(net: Networks, particles: Optional[ParticleFrame] = None,
     out["max_bridge_force"] = float(fb.max()) if fb.size else float("nan")
     if particles is not None and net.contacts.id1 is not None and particles.ids is not None:
         try:
-            large = (species.is_large(particles) if particles.radius is not None
-                     or species.type_radius else species.tracked_mask(particles))
+            large = (
+                species.is_large(particles)
+                if particles.radius is not None or species.type_radius
+                else species.tracked_mask(particles)
+            )
         except DrumpostError:  # no radius / one size: shares cannot be told
             large = None
         if large is not None:

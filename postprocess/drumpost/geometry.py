@@ -3,6 +3,7 @@
 Defaults are the cases' geometry (Gao et al. 2011, section 3): axis along y through x = z = 0, inner
 diameter 500 mm, so the cross-section is the x-z plane with x to the right and z up.
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass

@@ -1,4 +1,5 @@
 """Writing outputs without clobbering: existing files are kept unless ``force`` is set."""
+
 from __future__ import annotations
 
 import csv
@@ -35,8 +36,9 @@ def fmt(value: object) -> str:
     return str(value)
 
 
-def write_csv(path: PathLike, rows: Sequence[Dict[str, object]], columns: Sequence[str],
-              force: bool = False) -> Path:
+def write_csv(
+    path: PathLike, rows: Sequence[Dict[str, object]], columns: Sequence[str], force: bool = False
+) -> Path:
     p = check_writable(path, force)
     with open(p, "w", newline="") as fh:
         w = csv.writer(fh)

@@ -33,6 +33,7 @@ Names given to the values (used everywhere in drumpost)::
 
 Header names that already are these names (a file written by another tool) are used as they are.
 """
+
 from __future__ import annotations
 
 import re
@@ -46,8 +47,15 @@ from .dumpio import TextFrame, iter_text_frames
 from .errors import DumpFormatError, MissingColumnError, OptionError, PathLike
 from .particles import step_from_filename
 
-__all__ = ["PairLayout", "PairFrame", "DEFAULT_LAYOUT", "pair_frame_from_text", "history_names_for",
-           "iter_pair_frames", "read_vtu_pairs"]
+__all__ = [
+    "PairLayout",
+    "PairFrame",
+    "DEFAULT_LAYOUT",
+    "pair_frame_from_text",
+    "history_names_for",
+    "iter_pair_frames",
+    "read_vtu_pairs",
+]
 
 _KEYWORDS: Tuple[Tuple[str, Tuple[str, ...]], ...] = (
     ("pos", ("x1", "y1", "z1", "x2", "y2", "z2")),
@@ -76,17 +84,42 @@ DEFAULT_LAYOUT = ("pos", "id", "force", "force_normal", "force_tangential", "del
 # tangential_model_history.h (tests/python/test_drumpost_history_names.py checks them against the
 # adapters). Used only when the count matches the dump.
 _MODEL_HISTORY = {
-    ("model", "lsd"): (), ("model", "hooke"): (), ("model", "hooke/stiffness"): (),
-    ("tangential", "lsd"): ("lsd_xi_x", "lsd_xi_y", "lsd_xi_z", "lsd_xi_step", "lsd_gammat",
-                            "lsd_gamman"),
+    ("model", "lsd"): (),
+    ("model", "hooke"): (),
+    ("model", "hooke/stiffness"): (),
+    ("tangential", "lsd"): (
+        "lsd_xi_x",
+        "lsd_xi_y",
+        "lsd_xi_z",
+        "lsd_xi_step",
+        "lsd_gammat",
+        "lsd_gamman",
+    ),
     ("tangential", "history"): ("shearx", "sheary", "shearz"),
     ("tangential", "no_history"): (),
-    ("cohesion", "liquid_bridge"): ("lb_state", "lb_beta", "lb_slope", "lb_volume", "lb_drupt",
-                                    "lb_fstatic", "lb_fviscous", "lb_step", "lb_gap", "lb_rho2"),
+    ("cohesion", "liquid_bridge"): (
+        "lb_state",
+        "lb_beta",
+        "lb_slope",
+        "lb_volume",
+        "lb_drupt",
+        "lb_fstatic",
+        "lb_fviscous",
+        "lb_step",
+        "lb_gap",
+        "lb_rho2",
+    ),
     ("cohesion", "off"): (),
-    ("rolling_friction", "lsd"): ("lsd_roll_x", "lsd_roll_y", "lsd_roll_z", "lsd_twist",
-                                  "lsd_roll_step", "lsd_roll_reff", "lsd_roll_sqrtj",
-                                  "lsd_roll_invr2"),
+    ("rolling_friction", "lsd"): (
+        "lsd_roll_x",
+        "lsd_roll_y",
+        "lsd_roll_z",
+        "lsd_twist",
+        "lsd_roll_step",
+        "lsd_roll_reff",
+        "lsd_roll_sqrtj",
+        "lsd_roll_invr2",
+    ),
     ("rolling_friction", "off"): (),
     ("surface", "default"): (),
 }
@@ -120,20 +153,25 @@ class PairLayout:
     def __post_init__(self) -> None:
         bad = [k for k in self.keywords if k not in _KNOWN]
         if bad:
-            raise OptionError(f"unknown compute pair/gran/local keyword(s) {bad}; allowed: "
-                              f"{', '.join(k for k, _ in _KEYWORDS)}")
+            raise OptionError(
+                f"unknown compute pair/gran/local keyword(s) {bad}; allowed: "
+                f"{', '.join(k for k, _ in _KEYWORDS)}"
+            )
         if self.history_names and "history" not in self.keywords:
             raise OptionError("history names were given but the layout has no 'history' keyword")
 
     @classmethod
-    def parse(cls, text: Optional[str], history_names: Optional[str] = None) -> "PairLayout":
+    def parse(cls, text: Optional[str], history_names: Optional[str] = None) -> PairLayout:
         """From ``"pos id force history delta"`` (spaces or commas) and ``"a,b,c"``."""
         kws = tuple(t for t in re.split(r"[\s,]+", text.strip()) if t) if text else DEFAULT_LAYOUT
         kws = tuple(k for k in kws if k != "verbose")
         if not kws:
             kws = LIGGGHTS_DEFAULT
-        hn = tuple(t for t in re.split(r"[\s,]+", history_names.strip()) if t) if history_names \
+        hn = (
+            tuple(t for t in re.split(r"[\s,]+", history_names.strip()) if t)
+            if history_names
             else ()
+        )
         return cls(keywords=kws, history_names=hn)
 
     def names(self, total: int, where: str = "") -> List[str]:
@@ -144,10 +182,13 @@ class PairLayout:
             raise DumpFormatError(
                 f"{where}the pair/gran/local layout [{' '.join(self.keywords)}] has {fixed} fixed "
                 f"values, but the dump refers to {total}; pass the compute's keywords with "
-                "--pair-layout")
+                "--pair-layout"
+            )
         if self.history_names and len(self.history_names) != n_hist:
-            raise OptionError(f"{len(self.history_names)} history names given, but the dump has "
-                              f"{n_hist} history values")
+            raise OptionError(
+                f"{len(self.history_names)} history names given, but the dump has "
+                f"{n_hist} history values"
+            )
         out: List[str] = []
         for k, names in _KEYWORDS:
             if k not in self.keywords:
@@ -181,12 +222,18 @@ class PairFrame:
         if missing:
             raise MissingColumnError(
                 f"{purpose} needs pair values {missing}; the pair dump provides "
-                f"[{' '.join(self.values)}] (check --pair-layout)", self.source, self.header_line)
+                f"[{' '.join(self.values)}] (check --pair-layout)",
+                self.source,
+                self.header_line,
+            )
 
 
-def pair_frame_from_text(tf: TextFrame, layout: Optional[PairLayout] = None,
-                         log_computes: Optional[Dict[str, List[str]]] = None,
-                         default_history: Optional[Sequence[str]] = None) -> PairFrame:
+def pair_frame_from_text(
+    tf: TextFrame,
+    layout: Optional[PairLayout] = None,
+    log_computes: Optional[Dict[str, List[str]]] = None,
+    default_history: Optional[Sequence[str]] = None,
+) -> PairFrame:
     """Give the columns of a ``dump local`` frame their pair/gran/local meaning.
 
     ``default_history``: history names to use when the layout names none and their number
@@ -213,7 +260,8 @@ def pair_frame_from_text(tf: TextFrame, layout: Optional[PairLayout] = None,
             if ks != list(range(1, total + 1)) and after:
                 raise DumpFormatError(
                     f"{where}the dump lists only some columns of compute {cid}; the number of "
-                    "history values cannot be inferred, dump all of c_" + cid + "[*]")
+                    "history values cannot be inferred, dump all of c_" + cid + "[*]"
+                )
         if default_history and not lay.history_names and "history" in lay.keywords:
             hist = tuple(default_history)
             n_hist = total - sum(len(nm) for k, nm in _KEYWORDS if k in lay.keywords)
@@ -228,12 +276,14 @@ def pair_frame_from_text(tf: TextFrame, layout: Optional[PairLayout] = None,
         for k, i in refs:
             values[names[k - 1]] = tf.data[:, i]
     values, n = _without_duplicate_pairs(values, tf.n)
-    return PairFrame(step=tf.step, values=values, n=n, time=tf.time, source=tf.path,
-                     header_line=tf.header_line)
+    return PairFrame(
+        step=tf.step, values=values, n=n, time=tf.time, source=tf.path, header_line=tf.header_line
+    )
 
 
-def _without_duplicate_pairs(values: Dict[str, np.ndarray], n: int
-                             ) -> Tuple[Dict[str, np.ndarray], int]:
+def _without_duplicate_pairs(
+    values: Dict[str, np.ndarray], n: int
+) -> Tuple[Dict[str, np.ndarray], int]:
     """Under MPI a pair whose particles live on two ranks is written by both: keep one row per
     unordered (id1, id2)."""
     if n == 0 or "id1" not in values or "id2" not in values:
@@ -264,8 +314,9 @@ def read_vtu_pairs(path: PathLike) -> PairFrame:
     except IndexError:
         return PairFrame(step=step, values={}, n=0, source=str(path))
     except (Exception, SystemExit) as exc:
-        raise DumpFormatError(f"meshio cannot read this file ({type(exc).__name__}: {exc})",
-                              path) from None
+        raise DumpFormatError(
+            f"meshio cannot read this file ({type(exc).__name__}: {exc})", path
+        ) from None
     lines = [(k, c.data) for k, c in enumerate(mesh.cells) if c.type == "line"]
     if not lines:
         return PairFrame(step=step, values={}, n=0, source=str(path))
@@ -288,15 +339,19 @@ def read_vtu_pairs(path: PathLike) -> PairFrame:
     return PairFrame(step=step, values=values, n=int(conn.shape[0]), source=str(path))
 
 
-def iter_pair_frames(paths: Sequence[PathLike], layout: Optional[PairLayout] = None,
-                     log_computes: Optional[Dict[str, List[str]]] = None,
-                     default_history: Optional[Sequence[str]] = None) -> Iterator[PairFrame]:
+def iter_pair_frames(
+    paths: Sequence[PathLike],
+    layout: Optional[PairLayout] = None,
+    log_computes: Optional[Dict[str, List[str]]] = None,
+    default_history: Optional[Sequence[str]] = None,
+) -> Iterator[PairFrame]:
     for p in paths:
         if str(p).lower().endswith(".vtu"):
             yield read_vtu_pairs(p)
             continue
         for tf in iter_text_frames(p):
             if tf.label.split()[0] == "ATOMS":
-                raise DumpFormatError("this is a particle dump (ITEM: ATOMS), not a pair dump", p,
-                                      tf.header_line)
+                raise DumpFormatError(
+                    "this is a particle dump (ITEM: ATOMS), not a pair dump", p, tf.header_line
+                )
             yield pair_frame_from_text(tf, layout, log_computes, default_history)

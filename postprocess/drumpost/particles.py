@@ -12,6 +12,7 @@ position. Recognised names:
 ``.vtu`` files (``dump custom/vtk`` with a ``.vtu`` suffix) are read with meshio: points are the
 positions, point arrays keep their names, 3-component arrays ``v`` / ``vel`` become ``vx vy vz``.
 """
+
 from __future__ import annotations
 
 import re
@@ -24,8 +25,13 @@ import numpy as np
 from .dumpio import TextFrame, iter_text_frames
 from .errors import DumpFormatError, MissingColumnError, PathLike
 
-__all__ = ["ParticleFrame", "particle_frame_from_text", "read_vtu_particles",
-           "iter_particle_frames", "step_from_filename"]
+__all__ = [
+    "ParticleFrame",
+    "particle_frame_from_text",
+    "read_vtu_particles",
+    "iter_particle_frames",
+    "step_from_filename",
+]
 
 
 @dataclass
@@ -52,11 +58,18 @@ class ParticleFrame:
         """Return ``ids``/``types``/``radius``/``vel`` or raise a MissingColumnError."""
         value = getattr(self, what)
         if value is None:
-            wanted = {"ids": "id", "types": "type", "radius": "radius (or diameter)",
-                      "vel": "vx vy vz"}[what]
+            wanted = {
+                "ids": "id",
+                "types": "type",
+                "radius": "radius (or diameter)",
+                "vel": "vx vy vz",
+            }[what]
             raise MissingColumnError(
                 f"{purpose} needs the column '{wanted}', but the dump has only "
-                f"[{' '.join(self.columns)}]", self.source, self.header_line)
+                f"[{' '.join(self.columns)}]",
+                self.source,
+                self.header_line,
+            )
         return value
 
 
@@ -73,8 +86,9 @@ def particle_frame_from_text(tf: TextFrame) -> ParticleFrame:
             pos = tf.data[:, [cols[cx], cols[cy], cols[cz]]].copy()
             if scaled:
                 if tf.box is None:
-                    raise DumpFormatError("scaled coordinates xs ys zs need BOX BOUNDS", tf.path,
-                                          tf.header_line)
+                    raise DumpFormatError(
+                        "scaled coordinates xs ys zs need BOX BOUNDS", tf.path, tf.header_line
+                    )
                 lo, hi = tf.box[:, 0], tf.box[:, 1]
                 pos = lo + pos * (hi - lo)
             used.update((cx, cy, cz))
@@ -82,7 +96,10 @@ def particle_frame_from_text(tf: TextFrame) -> ParticleFrame:
     if pos is None:
         raise MissingColumnError(
             "particle positions need columns 'x y z' (or 'xu yu zu' / 'xs ys zs'); header has "
-            f"[{' '.join(tf.columns)}]", tf.path, tf.header_line)
+            f"[{' '.join(tf.columns)}]",
+            tf.path,
+            tf.header_line,
+        )
 
     def get(name: str) -> Optional[np.ndarray]:
         if name in cols:
@@ -106,11 +123,18 @@ def particle_frame_from_text(tf: TextFrame) -> ParticleFrame:
         line = tf.header_line + 1 + bad if tf.header_line else None
         raise DumpFormatError(f"radius must be > 0, found {radius[bad]!r}", tf.path, line)
     return ParticleFrame(
-        step=tf.step, time=tf.time, pos=pos,
+        step=tf.step,
+        time=tf.time,
+        pos=pos,
         ids=None if ids is None else ids.astype(np.int64),
         types=None if types is None else types.astype(np.int64),
-        radius=None if radius is None else radius.copy(), vel=vel, extra=extra,
-        source=tf.path, header_line=tf.header_line, columns=list(tf.columns))
+        radius=None if radius is None else radius.copy(),
+        vel=vel,
+        extra=extra,
+        source=tf.path,
+        header_line=tf.header_line,
+        columns=list(tf.columns),
+    )
 
 
 _STEP_RE = re.compile(r"(\d+)(?!.*\d)")
@@ -130,8 +154,11 @@ def read_vtu_particles(path: PathLike) -> ParticleFrame:
     try:
         mesh = meshio.read(str(path))
     except (Exception, SystemExit) as exc:  # meshio raises SystemExit on some legacy files
-        raise DumpFormatError(f"meshio cannot read this VTK file ({type(exc).__name__}: {exc}); "
-                              "write particle dumps as .vtu or text", path) from None
+        raise DumpFormatError(
+            f"meshio cannot read this VTK file ({type(exc).__name__}: {exc}); "
+            "write particle dumps as .vtu or text",
+            path,
+        ) from None
     pos = np.asarray(mesh.points, dtype=np.float64)
     if pos.ndim != 2 or pos.shape[1] != 3:
         raise DumpFormatError("points must be 3-D", path)
@@ -140,33 +167,54 @@ def read_vtu_particles(path: PathLike) -> ParticleFrame:
     for name, arr in mesh.point_data.items():
         arr = np.asarray(arr)
         if arr.shape[0] != n:
-            raise DumpFormatError(f"point array '{name}' has {arr.shape[0]} values for {n} points",
-                                  path)
+            raise DumpFormatError(
+                f"point array '{name}' has {arr.shape[0]} values for {n} points", path
+            )
         if arr.ndim == 2 and arr.shape[1] == 1:
             arr = arr[:, 0]
         if arr.ndim == 2 and arr.shape[1] == 3 and name in ("v", "vel", "velocity"):
             for k, c in enumerate("xyz"):
                 data["v" + c] = arr[:, k].astype(np.float64)
         elif arr.ndim == 2 and arr.shape[1] == 3:
-            for k, c in enumerate("xyz"):
+            for k in range(3):
                 data[f"{name}[{k + 1}]"] = arr[:, k].astype(np.float64)
         elif arr.ndim == 1:
             data[name] = arr.astype(np.float64)
     columns = list(data)
     table = np.column_stack([pos] + [data[c] for c in columns]) if columns else pos
     step = step_from_filename(path)
-    tf = TextFrame(path=str(path), step=-1 if step is None else step,
-                   columns=["x", "y", "z"] + columns, data=table, label="ATOMS", header_line=None)
+    tf = TextFrame(
+        path=str(path),
+        step=-1 if step is None else step,
+        columns=["x", "y", "z"] + columns,
+        data=table,
+        label="ATOMS",
+        header_line=None,
+    )
     return particle_frame_from_text(tf)
 
 
 #: the columns the segregation index and the pictures need (any of the position sets)
-GEOMETRY_COLUMNS = ("id", "type", "radius", "diameter", "x", "y", "z", "xu", "yu", "zu", "xs",
-                    "ys", "zs")
+GEOMETRY_COLUMNS = (
+    "id",
+    "type",
+    "radius",
+    "diameter",
+    "x",
+    "y",
+    "z",
+    "xu",
+    "yu",
+    "zu",
+    "xs",
+    "ys",
+    "zs",
+)
 
 
-def iter_particle_frames(paths: Sequence[PathLike], columns: Optional[Sequence[str]] = None
-                         ) -> Iterator[ParticleFrame]:
+def iter_particle_frames(
+    paths: Sequence[PathLike], columns: Optional[Sequence[str]] = None
+) -> Iterator[ParticleFrame]:
     """Frames of all files in order; ``.vtu`` via meshio, anything else as text dump.
 
     ``columns`` restricts text parsing to these names (e.g. :data:`GEOMETRY_COLUMNS`)."""
@@ -176,11 +224,15 @@ def iter_particle_frames(paths: Sequence[PathLike], columns: Optional[Sequence[s
         elif str(p).lower().endswith(".vtk"):
             raise DumpFormatError(
                 "legacy .vtk dumps are not supported (meshio cannot read LIGGGHTS' POLYDATA 5.1); "
-                "use a .vtu suffix in 'dump custom/vtk' or a text dump", p)
+                "use a .vtu suffix in 'dump custom/vtk' or a text dump",
+                p,
+            )
         else:
             for tf in iter_text_frames(p, columns=columns):
                 if tf.label.split()[0] != "ATOMS":
                     raise DumpFormatError(
-                        f"this is a '{tf.label}' dump (dump local?), not a particle dump", p,
-                        tf.header_line)
+                        f"this is a '{tf.label}' dump (dump local?), not a particle dump",
+                        p,
+                        tf.header_line,
+                    )
                 yield particle_frame_from_text(tf)

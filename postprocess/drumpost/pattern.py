@@ -18,6 +18,7 @@ Rule (documented in docs/postprocessing.md):
    f(rho > 0.7) - f(rho < 0.5) > ``min_core_contrast``;
    otherwise **mixed**.
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass, field
@@ -45,15 +46,21 @@ class PatternResult:
     centre: tuple = (0.0, 0.0)
 
     def as_dict(self) -> Dict[str, object]:
-        return {"pattern": self.kind, "n_petals": self.n_petals,
-                "dominant_mode": self.dominant_mode,
-                "dominant_amplitude": self.dominant_amplitude,
-                "noise_amplitude": self.noise_amplitude, "core_contrast": self.core_contrast,
-                "centre_x": self.centre[0], "centre_z": self.centre[1]}
+        return {
+            "pattern": self.kind,
+            "n_petals": self.n_petals,
+            "dominant_mode": self.dominant_mode,
+            "dominant_amplitude": self.dominant_amplitude,
+            "noise_amplitude": self.noise_amplitude,
+            "core_contrast": self.core_contrast,
+            "centre_x": self.centre[0],
+            "centre_z": self.centre[1],
+        }
 
 
-def angular_spectrum(theta_bin: np.ndarray, w: np.ndarray, large: np.ndarray, n_theta: int,
-                     m_max: int):
+def angular_spectrum(
+    theta_bin: np.ndarray, w: np.ndarray, large: np.ndarray, n_theta: int, m_max: int
+):
     """Fourier amplitudes of the large fraction over angular bins, and their noise level."""
     W = np.bincount(theta_bin, weights=w, minlength=n_theta)
     W2 = np.bincount(theta_bin, weights=w * w, minlength=n_theta)
@@ -69,29 +76,8 @@ def angular_spectrum(theta_bin: np.ndarray, w: np.ndarray, large: np.ndarray, n_
     return 2 * np.abs(c), 2 * np.sqrt(sigma2 / n_theta), f
 
 
-def classify_pattern(frame: ParticleFrame, species: SpeciesSpec = SpeciesSpec(),
-                     geometry: DrumGeometry = DrumGeometry(), n_theta: Optional[int] = None,
-                     ring_edges: Sequence[float] = (0.55, 0.7, 0.85, 1.0), m_max: int = 12,
-                     min_amplitude: float = 0.08, min_core_contrast: float = 0.15
-                     ) -> PatternResult:
-    """Classify the pattern of one frame (usually the last).
-
-    ``n_theta`` None: 36 angular bins, fewer (down to 2 m_max + 1) if a sparse bed leaves a bin
-    empty."""
-    if n_theta is None:
-        last: Optional[Exception] = None
-        for nt in sorted({36, 30, 2 * m_max + 1}, reverse=True):
-            if nt < 2 * m_max + 1:
-                continue
-            try:
-                return classify_pattern(frame, species, geometry, nt, ring_edges, m_max,
-                                        min_amplitude, min_core_contrast)
-            except OptionError as exc:
-                last = exc
-        assert last is not None
-        raise last
-    if n_theta < 2 * m_max + 1:
-        raise OptionError(f"n_theta ({n_theta}) must be at least 2*m_max+1 ({2 * m_max + 1})")
+def _polar_bins(frame: ParticleFrame, species: SpeciesSpec, geometry: DrumGeometry, n_theta: int):
+    """Weights, large mask, bed centroid, angular bin and rho = r / R(theta) per particle."""
     xz = geometry.project(frame.pos)
     w = species.weights(frame)
     large = species.is_large(frame)
@@ -105,25 +91,52 @@ def classify_pattern(frame: ParticleFrame, species: SpeciesSpec = SpeciesSpec(),
         rk = r[tb == k]
         R[k] = np.percentile(rk, 98) if rk.size else np.nan
     if np.any(~np.isfinite(R)) or np.any(R <= 0):
-        raise OptionError("pattern classification needs particles in every direction around "
-                          "the bed centroid; the bed is too sparse")
-    rho = r / R[tb]
+        raise OptionError(
+            f"pattern classification needs particles in every one of {n_theta} directions "
+            f"around the bed centroid; the bed of {frame.n} particles is too sparse"
+            + _fewer_bins_hint(n_theta)
+        )
+    return w, large, c, tb, r / R[tb]
+
+
+def _fewer_bins_hint(n_theta: int) -> str:
+    return (
+        f" ({n_theta} angular bins; 'drumpost pattern' allows fewer with --n-theta, down to "
+        "2 x --m-max + 1)"
+    )
+
+
+def _classify(
+    frame: ParticleFrame,
+    species: SpeciesSpec,
+    geometry: DrumGeometry,
+    n_theta: int,
+    ring_edges: Sequence[float],
+    m_max: int,
+    min_amplitude: float,
+    min_core_contrast: float,
+) -> PatternResult:
+    if n_theta < 2 * m_max + 1:
+        raise OptionError(
+            f"--n-theta ({n_theta}) must be at least 2 x --m-max + 1 ({2 * m_max + 1})"
+        )
+    w, large, c, tb, rho = _polar_bins(frame, species, geometry, n_theta)
     spectra, noises = [], []
     for lo, hi in zip(ring_edges[:-1], ring_edges[1:]):
         sel = (rho >= lo) & (rho < hi)
         res = angular_spectrum(tb[sel], w[sel], large[sel], n_theta, m_max)
-        if res is None:
-            continue
-        spectra.append(res[0])
-        noises.append(res[1])
+        if res is not None:
+            spectra.append(res[0])
+            noises.append(res[1])
     if not spectra:
-        raise OptionError("no ring of the pattern analysis has particles in every angular bin; "
-                          "use fewer angular bins (n_theta)")
+        raise OptionError(
+            "no ring of the pattern analysis has particles in every angular bin"
+            + _fewer_bins_hint(n_theta)
+        )
     P = np.mean(spectra, axis=0)
     noise = float(np.mean(noises))
     m_star = int(3 + np.argmax(P[3:]))
-    inner = rho < 0.5
-    outer = rho > 0.7
+    inner, outer = rho < 0.5, rho > 0.7
     f_in = float(np.sum(w[inner & large]) / max(np.sum(w[inner]), 1e-300))
     f_out = float(np.sum(w[outer & large]) / max(np.sum(w[outer]), 1e-300))
     contrast = f_out - f_in
@@ -133,7 +146,42 @@ def classify_pattern(frame: ParticleFrame, species: SpeciesSpec = SpeciesSpec(),
         kind, npet = "moon", 0
     else:
         kind, npet = "mixed", 0
-    return PatternResult(kind=kind, n_petals=npet, dominant_mode=m_star,
-                         dominant_amplitude=float(P[m_star]), noise_amplitude=noise,
-                         core_contrast=contrast, spectrum=[float(v) for v in P],
-                         centre=(float(c[0]), float(c[1])))
+    return PatternResult(
+        kind=kind,
+        n_petals=npet,
+        dominant_mode=m_star,
+        dominant_amplitude=float(P[m_star]),
+        noise_amplitude=noise,
+        core_contrast=contrast,
+        spectrum=[float(v) for v in P],
+        centre=(float(c[0]), float(c[1])),
+    )
+
+
+def classify_pattern(
+    frame: ParticleFrame,
+    species: SpeciesSpec = SpeciesSpec(),
+    geometry: DrumGeometry = DrumGeometry(),
+    n_theta: Optional[int] = None,
+    ring_edges: Sequence[float] = (0.55, 0.7, 0.85, 1.0),
+    m_max: int = 12,
+    min_amplitude: float = 0.08,
+    min_core_contrast: float = 0.15,
+) -> PatternResult:
+    """Classify the pattern of one frame (usually the last).
+
+    ``n_theta`` None: 36 angular bins, fewer (30, then 2 m_max + 1) if a sparse bed leaves a bin
+    empty."""
+    args = (ring_edges, m_max, min_amplitude, min_core_contrast)
+    if n_theta is not None:
+        return _classify(frame, species, geometry, n_theta, *args)
+    last: Optional[Exception] = None
+    for nt in sorted({36, 30, 2 * m_max + 1}, reverse=True):
+        if nt < 2 * m_max + 1:
+            continue
+        try:
+            return _classify(frame, species, geometry, nt, *args)
+        except OptionError as exc:
+            last = exc
+    assert last is not None
+    raise last

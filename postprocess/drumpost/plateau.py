@@ -8,6 +8,7 @@ for every member; each member's time average over it; ensemble mean and SE from 
 the member means (:func:`drumpost.significance.ensemble_mean`). The window is part of every
 result so that reports can print it.
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -47,11 +48,14 @@ def steady_window(x: np.ndarray, stages: Stages) -> Tuple[np.ndarray, PlateauWin
     x = np.asarray(x, dtype=float)
     mask = np.isfinite(x) & (x >= stages.x_steady_start)
     if mask.sum() < MIN_FRAMES:
-        raise DrumpostError(f"the steady stage (from x = {stages.x_steady_start:.3g}) holds "
-                            f"{int(mask.sum())} frames; a plateau mean needs {MIN_FRAMES}")
+        raise DrumpostError(
+            f"the steady stage (from x = {stages.x_steady_start:.3g}) holds "
+            f"{int(mask.sum())} frames; a plateau mean needs {MIN_FRAMES}"
+        )
     xs = x[mask]
-    return mask, PlateauWindow(float(xs[0]), float(xs[-1]), int(mask.sum()),
-                               bool(stages.steady_reached))
+    return mask, PlateauWindow(
+        float(xs[0]), float(xs[-1]), int(mask.sum()), bool(stages.steady_reached)
+    )
 
 
 def _clean(x, S) -> Tuple[np.ndarray, np.ndarray]:
@@ -63,8 +67,9 @@ def _clean(x, S) -> Tuple[np.ndarray, np.ndarray]:
     return x[ok], S[ok]
 
 
-def plateau_estimate(x: Sequence[float], S: Sequence[float],
-                     stages: Optional[Stages] = None) -> Plateau:
+def plateau_estimate(
+    x: Sequence[float], S: Sequence[float], stages: Optional[Stages] = None
+) -> Plateau:
     """Time average of one run's S over its steady stage (stages detected when not given)."""
     x, S = _clean(x, S)
     st = stages if stages is not None else detect_stages(x, S)
@@ -74,20 +79,23 @@ def plateau_estimate(x: Sequence[float], S: Sequence[float],
     return Plateau(time_average(S[mask]), win, {})
 
 
-def ensemble_plateau(names: Sequence[str], x: Sequence[float], values: np.ndarray,
-                     stages: Optional[Stages] = None) -> Plateau:
+def ensemble_plateau(
+    names: Sequence[str], x: Sequence[float], values: np.ndarray, stages: Optional[Stages] = None
+) -> Plateau:
     """Ensemble plateau: members ``values`` (k, n) on the common abscissa ``x`` (n); window =
     steady stage of the ensemble-mean curve unless ``stages`` is given."""
     V = np.asarray(values, dtype=float)
     x = np.asarray(x, dtype=float)
     if V.ndim != 2 or V.shape[1] != x.size or V.shape[0] != len(names):
-        raise DrumpostError(f"values must be (members, frames) = ({len(names)}, {x.size}), "
-                            f"got {V.shape}")
+        raise DrumpostError(
+            f"values must be (members, frames) = ({len(names)}, {x.size}), got {V.shape}"
+        )
     full = np.all(np.isfinite(V), axis=0) & np.isfinite(x)
     st = stages if stages is not None else detect_stages(x[full], V[:, full].mean(axis=0))
     if st is None:
-        raise DrumpostError(f"{int(full.sum())} frames where every member has S: too few for "
-                            "the stage rule (>= 5)")
+        raise DrumpostError(
+            f"{int(full.sum())} frames where every member has S: too few for the stage rule (>= 5)"
+        )
     mask, win = steady_window(np.where(full, x, np.nan), st)
     members = {name: time_average(V[j, mask]) for j, name in enumerate(names)}
     return Plateau(combine_members(list(members.values())), win, members)

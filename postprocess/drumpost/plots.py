@@ -6,6 +6,7 @@ force chains coloured by f/<f> with a perceptually uniform map and widths growin
 Figures are plain ``matplotlib.figure.Figure`` objects (no pyplot, no backend switch), so the
 functions work in scripts, notebooks and headless runs alike.
 """
+
 from __future__ import annotations
 
 from pathlib import Path
@@ -51,8 +52,9 @@ def draw_drum(ax, geometry: DrumGeometry, pad: float = 0.04) -> None:
     ax.set_ylabel(f"{v} (mm)")
 
 
-def draw_particles(ax, frame: ParticleFrame, species: SpeciesSpec, geometry: DrumGeometry,
-                   alpha: float = 1.0) -> None:
+def draw_particles(
+    ax, frame: ParticleFrame, species: SpeciesSpec, geometry: DrumGeometry, alpha: float = 1.0
+) -> None:
     """Particles as true-size circles, the ones nearest the viewer (smallest axial coord) on top."""
     if frame.n == 0:
         return
@@ -61,21 +63,41 @@ def draw_particles(ax, frame: ParticleFrame, species: SpeciesSpec, geometry: Dru
     large = species.is_large(frame)
     order = np.argsort(-geometry.axial(frame.pos), kind="stable")
     cols = np.where(large[order], LARGE_COLOUR, SMALL_COLOUR)
-    ec = EllipseCollection(d[order], d[order], np.zeros(frame.n), units="xy",
-                           offsets=xz[order], offset_transform=ax.transData, facecolors=cols,
-                           edgecolors="none", alpha=alpha, zorder=2)
+    ec = EllipseCollection(
+        d[order],
+        d[order],
+        np.zeros(frame.n),
+        units="xy",
+        offsets=xz[order],
+        offset_transform=ax.transData,
+        facecolors=cols,
+        edgecolors="none",
+        alpha=alpha,
+        zorder=2,
+    )
     ax.add_collection(ec)
 
 
-def particle_figure(frame: ParticleFrame, species: SpeciesSpec, geometry: DrumGeometry,
-                    title: str = "", path: Optional[Path] = None, dpi: int = 150):
+def particle_figure(
+    frame: ParticleFrame,
+    species: SpeciesSpec,
+    geometry: DrumGeometry,
+    title: str = "",
+    path: Optional[Path] = None,
+    dpi: int = 150,
+):
     fig = Figure(figsize=(6.4, 6.4))
     ax = fig.subplots()
     draw_particles(ax, frame, species, geometry)
     draw_drum(ax, geometry)
-    ax.legend(handles=[Patch(color=LARGE_COLOUR, label="large"),
-                       Patch(color=SMALL_COLOUR, label="small")], loc="upper right",
-              frameon=True)
+    ax.legend(
+        handles=[
+            Patch(color=LARGE_COLOUR, label="large"),
+            Patch(color=SMALL_COLOUR, label="small"),
+        ],
+        loc="upper right",
+        frameon=True,
+    )
     ax.set_title(title)
     fig.tight_layout()
     if path is not None:
@@ -83,9 +105,13 @@ def particle_figure(frame: ParticleFrame, species: SpeciesSpec, geometry: DrumGe
     return fig
 
 
-def snapshot_grid_figure(rows: Sequence[Sequence[tuple]], species: SpeciesSpec,
-                         geometries: Sequence[DrumGeometry], path: Optional[Path] = None,
-                         dpi: int = 130):
+def snapshot_grid_figure(
+    rows: Sequence[Sequence[tuple]],
+    species: SpeciesSpec,
+    geometries: Sequence[DrumGeometry],
+    path: Optional[Path] = None,
+    dpi: int = 130,
+):
     """Paper-style panel figure (Figs. 4, 5): one row per run, one column per time.
 
     ``rows[i]``: list of (frame, title) for run i, drawn in the drum of ``geometries[i]``."""
@@ -108,29 +134,52 @@ def snapshot_grid_figure(rows: Sequence[Sequence[tuple]], species: SpeciesSpec,
                 ax.set_xlabel("")
             if j:
                 ax.set_ylabel("")
-    fig.legend(handles=[Patch(color=LARGE_COLOUR, label="large"),
-                        Patch(color=SMALL_COLOUR, label="small")], loc="lower center", ncol=2,
-               frameon=False)
+    fig.legend(
+        handles=[
+            Patch(color=LARGE_COLOUR, label="large"),
+            Patch(color=SMALL_COLOUR, label="small"),
+        ],
+        loc="lower center",
+        ncol=2,
+        frameon=False,
+    )
     fig.tight_layout(rect=(0, 0.04, 1, 1))
     if path is not None:
         fig.savefig(path, dpi=dpi)
     return fig
 
 
-def composition_figure(stats: CellStats, geometry: DrumGeometry, title: str = "",
-                       path: Optional[Path] = None, dpi: int = 150):
+def composition_figure(
+    stats: CellStats,
+    geometry: DrumGeometry,
+    title: str = "",
+    path: Optional[Path] = None,
+    dpi: int = 150,
+):
     """Map of a_i, the tracked species' volume fraction per segregation cell."""
     fig = Figure(figsize=(6.8, 6.0))
     ax = fig.subplots()
     c = stats.cell * 1e3
-    ox, oz = (np.asarray(stats.origin) * 1e3)
+    ox, oz = np.asarray(stats.origin) * 1e3
     ix0, iz0 = stats.ix.min(), stats.iz.min()
     grid = np.full((stats.iz.max() - iz0 + 1, stats.ix.max() - ix0 + 1), np.nan)
     grid[stats.iz - iz0, stats.ix - ix0] = stats.a
-    extent = (ox + ix0 * c, ox + (stats.ix.max() + 1) * c, oz + iz0 * c,
-              oz + (stats.iz.max() + 1) * c)
-    im = ax.imshow(grid, origin="lower", extent=extent, cmap="cividis_r", vmin=0, vmax=1,
-                   interpolation="nearest", zorder=1)
+    extent = (
+        ox + ix0 * c,
+        ox + (stats.ix.max() + 1) * c,
+        oz + iz0 * c,
+        oz + (stats.iz.max() + 1) * c,
+    )
+    im = ax.imshow(
+        grid,
+        origin="lower",
+        extent=extent,
+        cmap="cividis_r",
+        vmin=0,
+        vmax=1,
+        interpolation="nearest",
+        zorder=1,
+    )
     draw_drum(ax, geometry)
     cb = fig.colorbar(im, ax=ax, shrink=0.85)
     cb.set_label("a_i: tracked-species volume fraction per cell")
@@ -141,9 +190,14 @@ def composition_figure(stats: CellStats, geometry: DrumGeometry, title: str = ""
     return fig
 
 
-def segregation_figure(curves: Sequence[Dict], path: Optional[Path] = None,
-                       xlabel: str = "revolutions", reference: Optional[Dict] = None,
-                       stages: Optional[Sequence] = None, dpi: int = 150):
+def segregation_figure(
+    curves: Sequence[Dict],
+    path: Optional[Path] = None,
+    xlabel: str = "revolutions",
+    reference: Optional[Dict] = None,
+    stages: Optional[Sequence] = None,
+    dpi: int = 150,
+):
     """S against revolutions (or time) for one or several runs, optional reference and stages.
 
     ``curves``: dicts with keys label, x, S. ``stages``: matching list of Stages or None.
@@ -159,12 +213,20 @@ def segregation_figure(curves: Sequence[Dict], path: Optional[Path] = None,
             ax.axvline(st.x_steady_start, color=col, ls=":", lw=1.2, alpha=0.8)
             ax.axhspan(st.S_steady - st.band, st.S_steady + st.band, color=col, alpha=0.08)
     if reference is not None:
-        ax.plot(reference["x"], reference["S"], "s", mfc="none", color="k", ms=5,
-                label=reference.get("label", "reference"))
+        ax.plot(
+            reference["x"],
+            reference["S"],
+            "s",
+            mfc="none",
+            color="k",
+            ms=5,
+            label=reference.get("label", "reference"),
+        )
     ax.set_xlabel(xlabel)
     ax.set_ylabel("segregation index S")
-    ax.set_ylim(0, max(0.55, max((np.nanmax(c["S"]) for c in curves if len(c["S"])),
-                                 default=0.5) * 1.08))
+    ax.set_ylim(
+        0, max(0.55, max((np.nanmax(c["S"]) for c in curves if len(c["S"])), default=0.5) * 1.08)
+    )
     ax.grid(alpha=0.3)
     if stages is not None and any(s is not None for s in stages):
         ax.plot([], [], "k--", lw=0.9, label="end of fast mixing")
@@ -176,9 +238,16 @@ def segregation_figure(curves: Sequence[Dict], path: Optional[Path] = None,
     return fig
 
 
-def draw_chains(ax, chains: Chains, cmap: str = "inferno_r", vmax_rel: float = 3.0,
-                max_width: float = 2.6, label: str = "f / <f>", fig=None,
-                extent_mm: Optional[float] = None):
+def draw_chains(
+    ax,
+    chains: Chains,
+    cmap: str = "inferno_r",
+    vmax_rel: float = 3.0,
+    max_width: float = 2.6,
+    label: str = "f / <f>",
+    fig=None,
+    extent_mm: Optional[float] = None,
+):
     """Segments between centres (mm); colour by f/<f>, width proportional to f up to the 99th
     percentile force (the paper: "thickness and brightness proportional to the force").
 
@@ -195,15 +264,17 @@ def draw_chains(ax, chains: Chains, cmap: str = "inferno_r", vmax_rel: float = 3
     min_width = 0.1
     if extent_mm:
         axes_pt = ax.get_position().width * ax.figure.get_figwidth() * 72.0
-        seg_pt = float(np.median(np.linalg.norm(segs[:, 1] - segs[:, 0], axis=1))) / extent_mm \
-            * axes_pt
+        seg_pt = (
+            float(np.median(np.linalg.norm(segs[:, 1] - segs[:, 0], axis=1))) / extent_mm * axes_pt
+        )
         max_width = min(max_width, 0.5 * seg_pt)
         min_width = min(min_width, 0.05 * seg_pt)
     f99 = float(np.percentile(rel, 99)) if chains.n > 1 else float(rel.max())
     scale = f99 if f99 > 0 else 1.0
     width = min_width + max_width * np.clip(rel[order] / scale, 0, 1)
-    lc = LineCollection(segs, linewidths=width, cmap=cmap, norm=Normalize(0, vmax_rel),
-                        capstyle="round", zorder=3)
+    lc = LineCollection(
+        segs, linewidths=width, cmap=cmap, norm=Normalize(0, vmax_rel), capstyle="round", zorder=3
+    )
     lc.set_array(rel[order])
     ax.add_collection(lc)
     if fig is not None:
@@ -212,9 +283,14 @@ def draw_chains(ax, chains: Chains, cmap: str = "inferno_r", vmax_rel: float = 3
     return lc
 
 
-def force_network_figure(chains: Chains, geometry: DrumGeometry, title: str,
-                         path: Optional[Path] = None, dpi: int = 170,
-                         cmap: str = "inferno_r"):
+def force_network_figure(
+    chains: Chains,
+    geometry: DrumGeometry,
+    title: str,
+    path: Optional[Path] = None,
+    dpi: int = 170,
+    cmap: str = "inferno_r",
+):
     fig = Figure(figsize=(7.0, 6.2))
     ax = fig.subplots()
     draw_chains(ax, chains, cmap=cmap, fig=fig, extent_mm=2.1e3 * geometry.radius)
@@ -229,8 +305,7 @@ def force_network_figure(chains: Chains, geometry: DrumGeometry, title: str,
     return fig
 
 
-def force_distribution_figure(series: Sequence[Dict], path: Optional[Path] = None,
-                              dpi: int = 150):
+def force_distribution_figure(series: Sequence[Dict], path: Optional[Path] = None, dpi: int = 150):
     """P(f/<f>) of several networks; ``series``: dicts with label and force array."""
     fig = Figure(figsize=(6.4, 4.2))
     ax = fig.subplots()
@@ -239,9 +314,15 @@ def force_distribution_figure(series: Sequence[Dict], path: Optional[Path] = Non
         if mean <= 0:
             continue
         mid = 0.5 * (edges[1:] + edges[:-1])
-        ax.semilogy(mid[dens > 0], dens[dens > 0], marker="o", ms=3,
-                    color=run_colour(s["label"], k),
-                    ls=s.get("ls", "-"), label=f"{s['label']} (<f> = {mean:.3g} N)")
+        ax.semilogy(
+            mid[dens > 0],
+            dens[dens > 0],
+            marker="o",
+            ms=3,
+            color=run_colour(s["label"], k),
+            ls=s.get("ls", "-"),
+            label=f"{s['label']} (<f> = {mean:.3g} N)",
+        )
     ax.set_xlabel("f / <f>")
     ax.set_ylabel("probability density")
     ax.grid(alpha=0.3, which="both")
@@ -259,9 +340,15 @@ def pattern_spectrum_figure(results: List[Dict], path: Optional[Path] = None, dp
     for k, r in enumerate(results):
         P = np.asarray(r["spectrum"])
         m = np.arange(P.size)
-        ax.plot(m[1:], P[1:], "-o", ms=4, color=run_colour(r["label"], k),
-                label=f"{r['label']}: {r['pattern']}"
-                      + (f" ({r['n_petals']} petals)" if r["pattern"] == "petal" else ""))
+        ax.plot(
+            m[1:],
+            P[1:],
+            "-o",
+            ms=4,
+            color=run_colour(r["label"], k),
+            label=f"{r['label']}: {r['pattern']}"
+            + (f" ({r['n_petals']} petals)" if r["pattern"] == "petal" else ""),
+        )
         ax.axhline(4 * r["noise_amplitude"], color=run_colour(r["label"], k), ls=":", lw=1)
     ax.set_xlabel("angular mode m")
     ax.set_ylabel("amplitude of large-fraction variation")

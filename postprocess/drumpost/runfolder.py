@@ -11,6 +11,7 @@ A run folder holds particle dumps, pair dumps and the log::
 pattern is an option. Files are ordered by the step number in their names (natural order), so
 ``particles_1000`` comes before ``particles_20000``.
 """
+
 from __future__ import annotations
 
 import re
@@ -61,9 +62,14 @@ class RunFolder:
     log: Optional[Path] = None
 
 
-def discover_run(root: PathLike, label: Optional[str] = None, particles: Optional[str] = None,
-                 pairs: Optional[str] = None, bridges: Optional[str] = None,
-                 log: Optional[str] = None) -> RunFolder:
+def discover_run(
+    root: PathLike,
+    label: Optional[str] = None,
+    particles: Optional[str] = None,
+    pairs: Optional[str] = None,
+    bridges: Optional[str] = None,
+    log: Optional[str] = None,
+) -> RunFolder:
     """Find the files of a run folder; patterns are globs relative to the folder."""
     root = Path(root)
     if not root.is_dir():
@@ -76,13 +82,16 @@ def discover_run(root: PathLike, label: Optional[str] = None, particles: Optiona
         p = root / log
         run.log = p if p.is_file() else None
     else:
-        for cand in [root / "log.liggghts"] + sorted(root.glob("*.log")) + sorted(
-                root.glob("log*")):
+        for cand in (
+            [root / "log.liggghts"] + sorted(root.glob("*.log")) + sorted(root.glob("log*"))
+        ):
             if cand.is_file():
                 run.log = cand
                 break
     if not run.particles:
         where = particles or "dump/particles*, post/particles*, particles*"
-        raise DrumpostError(f"no particle dumps found in run folder {root} (looked for {where}); "
-                            "pass --particles GLOB")
+        raise DrumpostError(
+            f"no particle dumps found in run folder {root} (looked for {where}); "
+            "pass --particles GLOB"
+        )
     return run

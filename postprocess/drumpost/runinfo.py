@@ -19,6 +19,7 @@ Where none of these is available the value is None (an empty CSV field).
 The cases (``cases/drum_common.in``) also print ``drum: D = <diameter> m ...``; drumpost takes the
 drum radius from that line when ``--radius`` is not given.
 """
+
 from __future__ import annotations
 
 import gzip
@@ -93,6 +94,7 @@ def _parse_thermo(lines: List[str]) -> Dict[str, np.ndarray]:
         i += 1
     if not blocks:
         return {}
+
     # keep the last chain of runs with non-decreasing steps: a reset_timestep (the cases reset
     # to 0 when the rotation starts) starts a new chain, and the dumps belong to the last one
     def first_step(block) -> float:
@@ -141,9 +143,11 @@ def parse_log(path: Optional[PathLike]) -> LogInfo:
         m = _PAIRSTYLE_RE.match(line)
         if m and "$" not in line:
             tok = m.group(1).split()
-            info.pair_models = {tok[i]: tok[i + 1] for i in range(len(tok) - 1)
-                                if tok[i] in ("model", "tangential", "cohesion",
-                                              "rolling_friction", "surface")}
+            info.pair_models = {
+                tok[i]: tok[i + 1]
+                for i in range(len(tok) - 1)
+                if tok[i] in ("model", "tangential", "cohesion", "rolling_friction", "surface")
+            }
             continue
         m = _PGL_RE.match(line)
         if m:
@@ -170,11 +174,17 @@ class TimeAxis:
             raise OptionError(f"--rpm must be a positive rotation rate, got {self.rpm!r}")
 
     @classmethod
-    def build(cls, dt: Optional[float], rpm: Optional[float], start_step: int,
-              log: LogInfo) -> "TimeAxis":
-        return cls(dt=dt if dt is not None else log.timestep,
-                   rpm=rpm if rpm is not None else log.rpm, start_step=start_step, log=log,
-                   explicit_dt=dt is not None, explicit_rpm=rpm is not None)
+    def build(
+        cls, dt: Optional[float], rpm: Optional[float], start_step: int, log: LogInfo
+    ) -> TimeAxis:
+        return cls(
+            dt=dt if dt is not None else log.timestep,
+            rpm=rpm if rpm is not None else log.rpm,
+            start_step=start_step,
+            log=log,
+            explicit_dt=dt is not None,
+            explicit_rpm=rpm is not None,
+        )
 
     def _thermo_interp(self, kind: str, step: int) -> Optional[float]:
         name = self.log.thermo_column(kind)

@@ -15,6 +15,7 @@ so the vertical plane through the drum axis -- the paper's initial interface -- 
 With that grid the fully separated initial state gives exactly S = sqrt(a_bar (1 - a_bar)), which
 is 0.5 for the paper's 1:1 volume ratio.
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -27,8 +28,14 @@ from .geometry import DrumGeometry
 from .particles import ParticleFrame
 from .species import SpeciesSpec
 
-__all__ = ["CellStats", "cell_stats", "segregation_index", "segregation_of_frame",
-           "random_mix_reference", "auto_cell"]
+__all__ = [
+    "CellStats",
+    "cell_stats",
+    "segregation_index",
+    "segregation_of_frame",
+    "random_mix_reference",
+    "auto_cell",
+]
 
 
 @dataclass
@@ -59,8 +66,13 @@ class CellStats:
         return float(np.sqrt(np.sum(k * (self.a - self.a_bar) ** 2) / np.sum(k)))
 
 
-def cell_stats(xz: np.ndarray, weights: np.ndarray, tracked: np.ndarray, cell: float = 0.02,
-               origin: Tuple[float, float] = (0.0, 0.0)) -> CellStats:
+def cell_stats(
+    xz: np.ndarray,
+    weights: np.ndarray,
+    tracked: np.ndarray,
+    cell: float = 0.02,
+    origin: Tuple[float, float] = (0.0, 0.0),
+) -> CellStats:
     """Bin particles (cross-section coordinates ``xz``, (N, 2)) into square cells."""
     if not (cell > 0 and np.isfinite(cell)):
         raise OptionError(f"cell size must be a positive length in m, got {cell!r}")
@@ -77,28 +89,49 @@ def cell_stats(xz: np.ndarray, weights: np.ndarray, tracked: np.ndarray, cell: f
     n_eq = np.bincount(flat, weights=weights, minlength=size)
     n_tr = np.bincount(flat, weights=np.where(tracked, weights, 0.0), minlength=size)
     occ = np.nonzero(n_eq > 0)[0]
-    return CellStats(ix=occ // nz + lo[0], iz=occ % nz + lo[1], n_equiv=n_eq[occ],
-                     n_tracked=n_tr[occ], cell=cell, origin=origin)
+    return CellStats(
+        ix=occ // nz + lo[0],
+        iz=occ % nz + lo[1],
+        n_equiv=n_eq[occ],
+        n_tracked=n_tr[occ],
+        cell=cell,
+        origin=origin,
+    )
 
 
-def segregation_index(xz: np.ndarray, weights: np.ndarray, tracked: np.ndarray,
-                      cell: float = 0.02, origin: Tuple[float, float] = (0.0, 0.0)) -> float:
-    """S of the paper's Eq. (5) for cross-section coordinates, equivalent counts and a species mask."""
+def segregation_index(
+    xz: np.ndarray,
+    weights: np.ndarray,
+    tracked: np.ndarray,
+    cell: float = 0.02,
+    origin: Tuple[float, float] = (0.0, 0.0),
+) -> float:
+    """S of the paper's Eq. (5) for cross-section coordinates, equivalent counts and a species
+    mask."""
     return cell_stats(xz, weights, tracked, cell, origin).index()
 
 
-def segregation_of_frame(frame: ParticleFrame, species: SpeciesSpec = SpeciesSpec(),
-                         geometry: DrumGeometry = DrumGeometry(), cell: float = 0.02,
-                         origin: Tuple[float, float] = (0.0, 0.0)) -> CellStats:
+def segregation_of_frame(
+    frame: ParticleFrame,
+    species: SpeciesSpec = SpeciesSpec(),
+    geometry: DrumGeometry = DrumGeometry(),
+    cell: float = 0.02,
+    origin: Tuple[float, float] = (0.0, 0.0),
+) -> CellStats:
     """Cell statistics of one particle frame (call ``.index()`` for S)."""
     xz = geometry.project(frame.pos)
     return cell_stats(xz, species.weights(frame), species.tracked_mask(frame), cell, origin)
 
 
-def random_mix_reference(frame: ParticleFrame, species: SpeciesSpec = SpeciesSpec(),
-                         geometry: DrumGeometry = DrumGeometry(), cell: float = 0.02,
-                         origin: Tuple[float, float] = (0.0, 0.0), samples: int = 20,
-                         seed: int = 0) -> Tuple[float, float]:
+def random_mix_reference(
+    frame: ParticleFrame,
+    species: SpeciesSpec = SpeciesSpec(),
+    geometry: DrumGeometry = DrumGeometry(),
+    cell: float = 0.02,
+    origin: Tuple[float, float] = (0.0, 0.0),
+    samples: int = 20,
+    seed: int = 0,
+) -> Tuple[float, float]:
     """Mean and standard deviation of S when the particles' species (with their weights) are
     randomly permuted over the occupied positions: the value a perfectly random mix of this bed
     would show. S never reaches 0 with finite cells; compare plateaus with this floor.

@@ -1,4 +1,5 @@
 """S(t) of a run: one row per particle frame (step, time, revolutions, S)."""
+
 from __future__ import annotations
 
 from dataclasses import dataclass, field
@@ -27,8 +28,9 @@ class Series:
     rows: List[Dict[str, object]] = field(default_factory=list)
 
     def array(self, key: str) -> np.ndarray:
-        return np.array([np.nan if r.get(key) in (None, "") else float(r[key])
-                         for r in self.rows], dtype=float)
+        return np.array(
+            [np.nan if r.get(key) in (None, "") else float(r[key]) for r in self.rows], dtype=float
+        )
 
     def x(self) -> Tuple[np.ndarray, str]:
         """Revolutions if all known, else time (s), else step."""
@@ -39,11 +41,16 @@ class Series:
         return self.array("step"), "step"
 
 
-def segregation_series(paths: Sequence[PathLike], label: str = "run",
-                       species: SpeciesSpec = SpeciesSpec(),
-                       geometry: DrumGeometry = DrumGeometry(), cell: float = 0.02,
-                       origin: Tuple[float, float] = (0.0, 0.0),
-                       time_axis: Optional[TimeAxis] = None, progress: bool = True) -> Series:
+def segregation_series(
+    paths: Sequence[PathLike],
+    label: str = "run",
+    species: SpeciesSpec = SpeciesSpec(),
+    geometry: DrumGeometry = DrumGeometry(),
+    cell: float = 0.02,
+    origin: Tuple[float, float] = (0.0, 0.0),
+    time_axis: Optional[TimeAxis] = None,
+    progress: bool = True,
+) -> Series:
     """Segregation index of every frame of the given dump files, in file order."""
     if not paths:
         raise DrumpostError("no particle dump files given")
@@ -58,10 +65,10 @@ def segregation_series(paths: Sequence[PathLike], label: str = "run",
             seen.add(fr.step)
             t = ta.time(fr.step, fr.time)
             # an empty frame (dump written before the particles exist) has no S: empty field
-            S = segregation_of_frame(fr, species, geometry, cell, origin).index() if fr.n \
-                else None
-            out.rows.append({"step": fr.step, "time": t, "revolutions": ta.revolutions(fr.step, t),
-                             "S": S})
+            S = segregation_of_frame(fr, species, geometry, cell, origin).index() if fr.n else None
+            out.rows.append(
+                {"step": fr.step, "time": t, "revolutions": ta.revolutions(fr.step, t), "S": S}
+            )
     out.rows.sort(key=lambda r: r["step"])
     return out
 
@@ -69,6 +76,7 @@ def segregation_series(paths: Sequence[PathLike], label: str = "run",
 def series_from_csv(path: PathLike, label: Optional[str] = None) -> Series:
     rows = read_csv(path)
     if rows and "S" not in rows[0]:
-        raise DrumpostError(f"{path}: a segregation CSV needs the column 'S' (columns "
-                            f"{', '.join(CSV_COLUMNS)})")
+        raise DrumpostError(
+            f"{path}: a segregation CSV needs the column 'S' (columns {', '.join(CSV_COLUMNS)})"
+        )
     return Series(label=label or Path(path).stem, rows=rows)

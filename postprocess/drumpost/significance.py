@@ -37,6 +37,7 @@ The Student t quantile is computed here (regularized incomplete beta function by
 fraction, Press et al., Numerical Recipes, 3rd ed., §6.4) so that drumpost needs no scipy at
 run time.
 """
+
 from __future__ import annotations
 
 import math
@@ -48,11 +49,24 @@ import numpy as np
 
 from .errors import DrumpostError, OptionError
 
-__all__ = ["Estimate", "Comparison", "time_average", "ensemble_mean", "compare",
-           "combine_members", "autocovariance", "integrated_autocorrelation_time", "t_quantile",
-           "t_cdf",
-           "SOKAL_C", "CONFIDENCE", "MIN_FRAMES", "RESOLVED_LESS", "RESOLVED_GREATER",
-           "NOT_RESOLVED"]
+__all__ = [
+    "Estimate",
+    "Comparison",
+    "time_average",
+    "ensemble_mean",
+    "compare",
+    "combine_members",
+    "autocovariance",
+    "integrated_autocorrelation_time",
+    "t_quantile",
+    "t_cdf",
+    "SOKAL_C",
+    "CONFIDENCE",
+    "MIN_FRAMES",
+    "RESOLVED_LESS",
+    "RESOLVED_GREATER",
+    "NOT_RESOLVED",
+]
 
 #: Sokal's window constant c (window M >= c τ); 6 suits a roughly exponential autocorrelation
 SOKAL_C = 6.0
@@ -90,7 +104,7 @@ class Estimate:
     warning: Optional[str] = None
 
     @classmethod
-    def exact(cls, value: float) -> "Estimate":
+    def exact(cls, value: float) -> Estimate:
         return cls(float(value), 0.0, math.inf, 1, "exact", spread=0.0)
 
     def interval(self, confidence: float = CONFIDENCE) -> Tuple[float, float]:
@@ -136,9 +150,11 @@ class Comparison:
 
     def text(self, name_a: str = "A", name_b: str = "B", nd: int = 4) -> str:
         """E.g. ``S_wet - S_dry = -0.0448, 95% CI [-0.0588, -0.0307]: resolved: S_wet < S_dry``."""
-        return (f"{name_a} - {name_b} = {self.difference:+.{nd}f}, "
-                f"{self.confidence:.0%} CI [{self.low:+.{nd}f}, {self.high:+.{nd}f}]: "
-                f"{self.describe(name_a, name_b)}")
+        return (
+            f"{name_a} - {name_b} = {self.difference:+.{nd}f}, "
+            f"{self.confidence:.0%} CI [{self.low:+.{nd}f}, {self.high:+.{nd}f}]: "
+            f"{self.describe(name_a, name_b)}"
+        )
 
     @property
     def warnings(self) -> Tuple[str, ...]:
@@ -155,8 +171,7 @@ def autocovariance(y: np.ndarray) -> np.ndarray:
     return np.fft.irfft(f * np.conj(f), m)[:n] / n
 
 
-def integrated_autocorrelation_time(y: np.ndarray, c: float = SOKAL_C
-                                    ) -> Tuple[float, int, bool]:
+def integrated_autocorrelation_time(y: np.ndarray, c: float = SOKAL_C) -> Tuple[float, int, bool]:
     """(τ, M, window found) by Sokal's automatic window; τ in frames, τ = 1/2 for white noise."""
     if not c > 0:
         raise OptionError(f"Sokal window constant c must be > 0, got {c}")
@@ -180,37 +195,54 @@ def time_average(y: Sequence[float], c: float = SOKAL_C) -> Estimate:
     if y.ndim != 1:
         raise OptionError(f"time_average needs a 1-D series, got shape {y.shape}")
     if not np.all(np.isfinite(y)):
-        raise DrumpostError(f"series holds {int(np.sum(~np.isfinite(y)))} non-finite values; "
-                            "drop the frames without S before averaging")
+        raise DrumpostError(
+            f"series holds {int(np.sum(~np.isfinite(y)))} non-finite values; "
+            "drop the frames without S before averaging"
+        )
     n = y.size
     if n < MIN_FRAMES:
         raise DrumpostError(f"a time average needs at least {MIN_FRAMES} frames, got {n}")
     tau, M, found = integrated_autocorrelation_time(y, c)
     C = autocovariance(y)
-    var_mean = max(0.0, float(C[0] + 2.0 * C[1:M + 1].sum())) * (1 + (2 * M + 1) / n) / n
+    var_mean = max(0.0, float(C[0] + 2.0 * C[1 : M + 1].sum())) * (1 + (2 * M + 1) / n) / n
     dof = max(1.0, n / (2 * M + 1))
     warning = None
     if not found:
-        warning = (f"no autocorrelation window below n/2 = {n // 2} frames (τ ≈ {tau:.1f} "
-                   "frames): the series is too short for its correlation time; SE underestimated")
+        warning = (
+            f"no autocorrelation window below n/2 = {n // 2} frames (τ ≈ {tau:.1f} "
+            "frames): the series is too short for its correlation time; SE underestimated"
+        )
     elif n / (2 * tau) < MIN_EFFECTIVE:
-        warning = (f"only {n / (2 * tau):.1f} independent samples (n = {n} frames, "
-                   f"τ = {tau:.1f} frames): SE uncertain")
-    return Estimate(float(y.mean()), math.sqrt(var_mean), dof, n, "time average",
-                    spread=float(np.std(y)), tau=tau, window=M, warning=warning)
+        warning = (
+            f"only {n / (2 * tau):.1f} independent samples (n = {n} frames, "
+            f"τ = {tau:.1f} frames): SE uncertain"
+        )
+    return Estimate(
+        float(y.mean()),
+        math.sqrt(var_mean),
+        dof,
+        n,
+        "time average",
+        spread=float(np.std(y)),
+        tau=tau,
+        window=M,
+        warning=warning,
+    )
 
 
 def ensemble_mean(values: Sequence[float]) -> Estimate:
     """Mean of k >= 2 member values, SE from their spread, k - 1 degrees of freedom."""
     v = np.asarray(values, dtype=float)
     if v.ndim != 1 or v.size < 2:
-        raise DrumpostError(f"an ensemble needs at least 2 members, got {v.size}; for one run "
-                            "use its time average")
+        raise DrumpostError(
+            f"an ensemble needs at least 2 members, got {v.size}; for one run use its time average"
+        )
     if not np.all(np.isfinite(v)):
         raise DrumpostError("ensemble member values must be finite")
     s = float(np.std(v, ddof=1))
-    return Estimate(float(v.mean()), s / math.sqrt(v.size), float(v.size - 1), int(v.size),
-                    "ensemble", spread=s)
+    return Estimate(
+        float(v.mean()), s / math.sqrt(v.size), float(v.size - 1), int(v.size), "ensemble", spread=s
+    )
 
 
 def combine_members(members: Sequence[Estimate]) -> Estimate:
@@ -232,8 +264,8 @@ def compare(a: Estimate, b: Estimate, confidence: float = CONFIDENCE) -> Compari
         dof = math.inf
         lo = hi = d
     else:
-        denom = sum(e.se ** 4 / e.dof for e in (a, b) if e.se > 0 and math.isfinite(e.dof))
-        dof = se ** 4 / denom if denom > 0 else math.inf
+        denom = sum(e.se**4 / e.dof for e in (a, b) if e.se > 0 and math.isfinite(e.dof))
+        dof = se**4 / denom if denom > 0 else math.inf
         h = t_quantile(0.5 + confidence / 2, dof) * se
         lo, hi = d - h, d + h
     verdict = RESOLVED_LESS if hi < 0 else RESOLVED_GREATER if lo > 0 else NOT_RESOLVED
@@ -241,6 +273,7 @@ def compare(a: Estimate, b: Estimate, confidence: float = CONFIDENCE) -> Compari
 
 
 # --- Student t distribution -------------------------------------------------------------------
+
 
 def _betacf(a: float, b: float, x: float) -> float:
     """Continued fraction of the incomplete beta function (modified Lentz)."""
@@ -251,8 +284,10 @@ def _betacf(a: float, b: float, x: float) -> float:
     h = d
     for m in range(1, 400):
         m2 = 2 * m
-        for aa in (m * (b - m) * x / ((qam + m2) * (a + m2)),
-                   -(a + m) * (qab + m) * x / ((a + m2) * (qap + m2))):
+        for aa in (
+            m * (b - m) * x / ((qam + m2) * (a + m2)),
+            -(a + m) * (qab + m) * x / ((a + m2) * (qap + m2)),
+        ):
             d = 1.0 + aa * d
             d = 1.0 / (d if abs(d) > tiny else tiny)
             c = 1.0 + aa / c
@@ -269,8 +304,9 @@ def _betainc(a: float, b: float, x: float) -> float:
         return 0.0
     if x >= 1:
         return 1.0
-    lbt = (math.lgamma(a + b) - math.lgamma(a) - math.lgamma(b)
-           + a * math.log(x) + b * math.log1p(-x))
+    lbt = (
+        math.lgamma(a + b) - math.lgamma(a) - math.lgamma(b) + a * math.log(x) + b * math.log1p(-x)
+    )
     if x < (a + 1) / (a + b + 2):
         return math.exp(lbt) * _betacf(a, b, x) / a
     return 1.0 - math.exp(lbt) * _betacf(b, a, 1 - x) / b

@@ -5,9 +5,11 @@ system has two sizes (2 mm and 4 mm); by radius, particles larger than the split
 geometric mean of the smallest and largest radius in the frame) are "large". By type, the tracked
 species is a set of type numbers.
 
-Equivalent-particle counts (Gao et al. 2011, Eq. 7): the smallest diameter is the unit and a particle of
-diameter d counts (d / d_small)**3, i.e. its volume in units of a small particle's volume.
+Equivalent-particle counts (Gao et al. 2011, Eq. 7): the smallest diameter is the unit and a
+particle of diameter d counts (d / d_small)**3, i.e. its volume in units of a small particle's
+volume.
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -31,7 +33,9 @@ def parse_type_radius(text: Optional[str]) -> Optional[Dict[int, float]]:
             t, r = part.split("=")
             out[int(t)] = float(r)
         except ValueError:
-            raise OptionError(f"--type-radius expects TYPE=RADIUS[,TYPE=RADIUS...], got {part!r}")
+            raise OptionError(
+                f"--type-radius expects TYPE=RADIUS[,TYPE=RADIUS...], got {part!r}"
+            ) from None
         if not out[int(t)] > 0:
             raise OptionError(f"--type-radius: radius of type {t} must be > 0 (m), got {r}")
     return out
@@ -82,7 +86,10 @@ class SpeciesSpec:
         raise MissingColumnError(
             "the equivalent-particle weights need particle sizes: the dump has no 'radius' "
             f"column (columns: [{' '.join(frame.columns)}]); add radius to the dump or pass "
-            "--type-radius TYPE=R,...", frame.source, frame.header_line)
+            "--type-radius TYPE=R,...",
+            frame.source,
+            frame.header_line,
+        )
 
     def split(self, radius: np.ndarray) -> float:
         if self.split_radius is not None:
@@ -91,7 +98,8 @@ class SpeciesSpec:
         if rmax <= rmin * (1 + 1e-9):
             raise OptionError(
                 "species by radius needs two particle sizes, but all radii are "
-                f"{rmin:g} m; use --species-by type")
+                f"{rmin:g} m; use --species-by type"
+            )
         return float(np.sqrt(rmin * rmax))
 
     def is_large(self, frame: ParticleFrame) -> np.ndarray:
@@ -108,7 +116,8 @@ class SpeciesSpec:
         return large if self.tracked == "large" else ~large
 
     def weights(self, frame: ParticleFrame) -> np.ndarray:
-        """Equivalent-particle count of every particle, (d / d_small)**3 (Gao et al. 2011, Eq. 7)."""
+        """Equivalent-particle count of every particle, (d / d_small)**3 (Gao et al. 2011,
+        Eq. 7)."""
         r = self.radii(frame)
         d_small = self.d_small if self.d_small is not None else 2.0 * float(r.min())
         return (2.0 * r / d_small) ** 3

@@ -1,4 +1,5 @@
-"""The three mixing stages of S(t) (Gao et al. 2011, section 4: fast mixing, competition, steady state).
+"""The three mixing stages of S(t) (Gao et al. 2011, section 4: fast mixing, competition, steady
+state).
 
 Rule (documented in docs/postprocessing.md; all thresholds are options):
 
@@ -16,9 +17,10 @@ Rule (documented in docs/postprocessing.md; all thresholds are options):
 6. The steady state counts as reached when x2 lies before the final window starts, i.e. the
    curve stays in the band for at least the whole ``tail`` window.
 """
+
 from __future__ import annotations
 
-from dataclasses import dataclass, asdict
+from dataclasses import asdict, dataclass
 from typing import Dict, Optional
 
 import numpy as np
@@ -56,8 +58,14 @@ class Stages:
         return asdict(self)
 
 
-def detect_stages(x: np.ndarray, S: np.ndarray, window: int = 5, tail: float = 0.2,
-                  band_min: float = 0.01, slope_fraction: float = 0.25) -> Optional[Stages]:
+def detect_stages(
+    x: np.ndarray,
+    S: np.ndarray,
+    window: int = 5,
+    tail: float = 0.2,
+    band_min: float = 0.01,
+    slope_fraction: float = 0.25,
+) -> Optional[Stages]:
     """Apply the rule above; None when there are fewer than 5 points."""
     x = np.asarray(x, dtype=float)
     S = np.asarray(S, dtype=float)
@@ -95,7 +103,13 @@ def detect_stages(x: np.ndarray, S: np.ndarray, window: int = 5, tail: float = 0
     j2 = int(outside[-1]) + 1 if outside.size else 0
     j2 = min(max(j2, j1), x.size - 1)
     return Stages(
-        S0=float(S[0]), S_steady=S_ss, band=band, x_fast_end=float(x[j1]),
-        x_steady_start=float(x[j2]), steady_reached=bool(j2 < tail_idx[0]) or j2 == 0,
+        S0=float(S[0]),
+        S_steady=S_ss,
+        band=band,
+        x_fast_end=float(x[j1]),
+        x_steady_start=float(x[j2]),
+        steady_reached=bool(j2 < tail_idx[0]) or j2 == 0,
         fall_in_competition=float(s[j1] - S_ss),
-        rise_in_competition=float(S_ss - np.min(s[j1:])), max_fall_rate=peak)
+        rise_in_competition=float(S_ss - np.min(s[j1:])),
+        max_fall_rate=peak,
+    )

@@ -1,4 +1,5 @@
 """Write LIGGGHTS-format text dumps (for exporting data and for making test inputs)."""
+
 from __future__ import annotations
 
 import gzip
@@ -12,9 +13,14 @@ from .errors import PathLike
 __all__ = ["write_text_dump"]
 
 
-def write_text_dump(path: PathLike, frames: Sequence[Dict[str, object]], label: str = "ATOMS",
-                    box: Optional[np.ndarray] = None, mode: str = "w",
-                    float_format: str = "%.9g") -> Path:
+def write_text_dump(
+    path: PathLike,
+    frames: Sequence[Dict[str, object]],
+    label: str = "ATOMS",
+    box: Optional[np.ndarray] = None,
+    mode: str = "w",
+    float_format: str = "%.9g",
+) -> Path:
     """Write frames ``{"step": int, "columns": [names], "data": (n, ncol) array}``.
 
     ``label`` is ATOMS (dump custom) or ENTRIES (dump local). A ``.gz`` suffix compresses.
@@ -34,8 +40,10 @@ def write_text_dump(path: PathLike, frames: Sequence[Dict[str, object]], label: 
             for lo, hi in box:
                 fh.write(f"{lo:g} {hi:g}\n")
             fh.write(f"ITEM: {label} {' '.join(cols)}\n")
-            fmts = ["%d" if c in ("id", "type", "id1", "id2", "periodic") else float_format
-                    for c in cols]
+            fmts = [
+                "%d" if c in ("id", "type", "id1", "id2", "periodic") else float_format
+                for c in cols
+            ]
             if data.shape[0]:
                 np.savetxt(fh, data, fmt=fmts, delimiter=" ")
     return p

@@ -1,4 +1,5 @@
 """Helpers for the drumpost tests: synthetic beds and dump files with known answers."""
+
 from __future__ import annotations
 
 from pathlib import Path
@@ -13,8 +14,13 @@ THICK = 0.015  # m
 PARTICLE_COLS = ["id", "type", "radius", "x", "y", "z", "vx", "vy", "vz"]
 
 
-def bed_points(n: int, rng: np.random.Generator, fill: float = 0.4, radius: float = R_DRUM,
-               margin: float = 0.003) -> np.ndarray:
+def bed_points(
+    n: int,
+    rng: np.random.Generator,
+    fill: float = 0.4,
+    radius: float = R_DRUM,
+    margin: float = 0.003,
+) -> np.ndarray:
     """n points uniformly distributed in the bottom circular segment holding ``fill`` of the disc
     (flat free surface), y uniform over the thickness; (n, 3) in m."""
     # chord height h below the centre: segment area fraction = (t - sin t) / (2 pi), t = 2 acos(h/R)
@@ -69,10 +75,14 @@ def mixed_types(n: int, p: float, rng: np.random.Generator) -> np.ndarray:
     return np.where(rng.random(n) < p, 1, 2)
 
 
-def mix_fraction(pos: np.ndarray, f_large: float, rng: np.random.Generator,
-                 n_large: Optional[int] = None):
+def mix_fraction(
+    pos: np.ndarray, f_large: float, rng: np.random.Generator, n_large: Optional[int] = None
+):
     """Random species labels with the volume ratio of the paper; returns radius, types."""
     n = pos.shape[0]
-    is_large = rng.random(n) < f_large if n_large is None else np.isin(
-        np.arange(n), rng.choice(n, n_large, replace=False))
+    is_large = (
+        rng.random(n) < f_large
+        if n_large is None
+        else np.isin(np.arange(n), rng.choice(n, n_large, replace=False))
+    )
     return np.where(is_large, 0.002, 0.001), np.where(is_large, 1, 2)

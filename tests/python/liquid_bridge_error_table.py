@@ -6,6 +6,7 @@ toroidal/exact - 1; "n/s" where the Young-Laplace shooting found no bridge).
 Usage: python tests/python/liquid_bridge_error_table.py [--out FILE] [--figure PNG]
 (--figure also draws force-distance curves, toroidal vs exact, for a few cases.)
 """
+
 from __future__ import annotations
 
 import argparse
@@ -13,9 +14,8 @@ import math
 import sys
 
 import numpy as np
-from tqdm import tqdm
-
 from liquid_bridge_eval import compare_row
+from tqdm import tqdm
 
 RATIOS = (1.0, 2.0, 5.0, math.inf)
 THETAS = (0.0, 20.0, 40.0, 60.0)
@@ -29,6 +29,7 @@ FIGURE_CASES = ((1.0, 0.0, 1e-2), (2.0, 20.0, 1e-3), (math.inf, 40.0, 1e-2), (1.
 def draw_figure(path: str) -> None:
     """F(d)/(2 pi gamma R cos theta) against d/D_rupt: toroidal (lines) and exact (dots)."""
     import matplotlib
+
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
@@ -40,7 +41,7 @@ def draw_figure(path: str) -> None:
         R = 2e-3 if math.isinf(q) else 2 * 1e-3 * r2 / (1e-3 + r2)
         f0 = 2 * math.pi * 0.072 * R * math.cos(math.radians(t))
         label = f"r2/r1={'plane' if math.isinf(q) else f'{q:g}'}, θ={t:g}°, V/R³={v:g}"
-        line, = ax.plot(fr, [c.f_toroidal / f0 for c in row], label=label)
+        (line,) = ax.plot(fr, [c.f_toroidal / f0 for c in row], label=label)
         ax.plot(fr, [c.f_exact / f0 for c in row], "o", ms=3, color=line.get_color())
     ax.set_xlabel("d / D_rupt  (D_rupt = (1 + θ/2) V^(1/3))")
     ax.set_ylabel("F / (2π γ R cos θ)")
@@ -58,8 +59,10 @@ def main(argv: list[str] | None = None) -> int:
     a = ap.parse_args(argv)
     if a.figure:
         draw_figure(a.figure)
-    lines = ["| r2/r1 | theta [deg] | V/R^3 | " + " | ".join(f"d/D={g:g}" for g in GAPS) + " |",
-             "|---|---|---|" + "---|" * len(GAPS)]
+    lines = [
+        "| r2/r1 | theta [deg] | V/R^3 | " + " | ".join(f"d/D={g:g}" for g in GAPS) + " |",
+        "|---|---|---|" + "---|" * len(GAPS),
+    ]
     worst_small = 0.0
     combos = [(q, t, v) for q in RATIOS for t in THETAS for v in VOLUMES]
     for q, t, v in tqdm(combos, desc="Young-Laplace rows"):
@@ -75,7 +78,9 @@ def main(argv: list[str] | None = None) -> int:
         qs = "plane" if math.isinf(q) else f"{q:g}"
         lines.append(f"| {qs} | {t:g} | {v:g} | " + " | ".join(cells) + " |")
     lines.append("")
-    lines.append(f"Largest |error| for V/R^3 <= 1e-2 and d <= 0.5 D_rupt: {100.0 * worst_small:.2f} %")
+    lines.append(
+        f"Largest |error| for V/R^3 <= 1e-2 and d <= 0.5 D_rupt: {100.0 * worst_small:.2f} %"
+    )
     text = "\n".join(lines) + "\n"
     if a.out:
         with open(a.out, "w", encoding="utf-8") as fh:

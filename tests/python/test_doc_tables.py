@@ -1,5 +1,6 @@
 """The docs' generated tables (`<!-- table:NAME -->` regions) are those that benchmarks/tables.py
 makes from the committed results, so a number in a doc cannot drift from its results file."""
+
 from __future__ import annotations
 
 import importlib.util
@@ -19,7 +20,9 @@ def test_every_generated_region_matches_the_committed_results():
 
 
 def test_the_docs_use_generated_tables_for_the_benchmark_groups():
-    used = {m.group("name") for p in tables.doc_files() for m in tables.REGION.finditer(p.read_text())}
+    used = {
+        m.group("name") for p in tables.doc_files() for m in tables.REGION.finditer(p.read_text())
+    }
     groups = {r["group"] for r in json.loads(tables.RESULTS.read_text())["rows"]}
     for g in groups:
         assert any(name.startswith(f"bench-{g}") for name in used), f"no doc shows group {g}"

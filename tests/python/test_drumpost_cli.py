@@ -1,5 +1,6 @@
 """Command line: CSV columns, time/revolution columns, no overwrite without --force, --help on
 every subcommand, validate against a reference, report on a synthetic dry + wet run pair."""
+
 from __future__ import annotations
 
 import csv
@@ -7,13 +8,22 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-
 from drumpost_testdata import separated_bed, write_particles
+
 from drumpost.cli import build_parser, main
 from drumpost.writers import write_text_dump
 
-SUBCOMMANDS = ["segregation", "stages", "snapshot", "animate", "forces", "pattern", "validate",
-               "report", "info"]
+SUBCOMMANDS = [
+    "segregation",
+    "stages",
+    "snapshot",
+    "animate",
+    "forces",
+    "pattern",
+    "validate",
+    "report",
+    "info",
+]
 
 
 @pytest.mark.parametrize("cmd", SUBCOMMANDS)
@@ -24,8 +34,9 @@ def test_help_on_every_subcommand(cmd, capsys):
     assert "usage: drumpost " + cmd in capsys.readouterr().out
 
 
-def make_run(root: Path, n_frames: int, mix_rate: float, seed: int, pairs: bool = True,
-             log: bool = True) -> Path:
+def make_run(
+    root: Path, n_frames: int, mix_rate: float, seed: int, pairs: bool = True, log: bool = True
+) -> Path:
     """Run folder in the cases' layout: frame k mixes a fraction 1 - exp(-mix_rate k) of the
     particles (their species labels shuffled) starting from the separated state."""
     rng = np.random.default_rng(seed)
@@ -48,16 +59,18 @@ def make_run(root: Path, n_frames: int, mix_rate: float, seed: int, pairs: bool 
         nrm = (x2 - x1) / d[:, None]
         f = -rng.uniform(0.01, 1.0, i.size)[:, None] * nrm
         delta = np.where(np.arange(i.size) % 3 == 0, -1e-4, 1e-5)
-        rows = np.column_stack([x1, x2, i, i + 1, np.zeros(i.size), f, f, np.zeros_like(f),
-                                delta])
-        write_text_dump(root / f"pairs_{last}.dump",
-                        [{"step": last, "data": rows,
-                          "columns": [f"c_pgl[{k}]" for k in range(1, 20)]}], label="ENTRIES")
+        rows = np.column_stack([x1, x2, i, i + 1, np.zeros(i.size), f, f, np.zeros_like(f), delta])
+        write_text_dump(
+            root / f"pairs_{last}.dump",
+            [{"step": last, "data": rows, "columns": [f"c_pgl[{k}]" for k in range(1, 20)]}],
+            label="ENTRIES",
+        )
     if log:
         (root / "log.liggghts").write_text(
             "timestep 0.0002\ncompute pgl all pair/gran/local pos id force force_normal "
             "force_tangential delta\nfix rotate all move/mesh mesh drum rotate origin 0. 0. 0. "
-            "axis 0. 1. 0. period 60\n")
+            "axis 0. 1. 0. period 60\n"
+        )
     return root
 
 
@@ -80,8 +93,23 @@ def test_segregation_csv_columns_time_and_no_overwrite(tmp_path: Path, capsys):
     before = out.read_text()
     assert main(["segregation", *files, "--csv", str(out), "--dt", "1e-4"]) == 2
     assert "use --force" in capsys.readouterr().err and out.read_text() == before
-    assert main(["segregation", *files, "--csv", str(out), "--dt", "1e-4", "--rpm", "2",
-                 "--force", "--no-progress"]) == 0
+    assert (
+        main(
+            [
+                "segregation",
+                *files,
+                "--csv",
+                str(out),
+                "--dt",
+                "1e-4",
+                "--rpm",
+                "2",
+                "--force",
+                "--no-progress",
+            ]
+        )
+        == 0
+    )
     rows = read_rows(out)
     assert float(rows[3]["time"]) == pytest.approx(3.0)  # 30000 * 1e-4 s
     assert float(rows[3]["revolutions"]) == pytest.approx(0.1)  # 3 s at 2 rpm
@@ -91,8 +119,24 @@ def test_segregation_overlay_of_run_folders_reads_log(tmp_path: Path):
     dry = make_run(tmp_path / "dry", 5, 0.5, 2)
     wet = make_run(tmp_path / "wet", 5, 1.0, 3)
     out, png = tmp_path / "S.csv", tmp_path / "S.png"
-    assert main(["segregation", str(dry), str(wet), "--labels", "dry,wet", "--csv", str(out),
-                 "--plot", str(png), "--show-stages", "--no-progress"]) == 0
+    assert (
+        main(
+            [
+                "segregation",
+                str(dry),
+                str(wet),
+                "--labels",
+                "dry,wet",
+                "--csv",
+                str(out),
+                "--plot",
+                str(png),
+                "--show-stages",
+                "--no-progress",
+            ]
+        )
+        == 0
+    )
     rows = read_rows(out)
     assert list(rows[0]) == ["run", "step", "time", "revolutions", "S"]
     assert {r["run"] for r in rows} == {"dry", "wet"}
@@ -111,20 +155,28 @@ def test_validate_against_reference(tmp_path: Path, capsys):
         for k, (xx, ss) in enumerate(zip(x, S)):
             fh.write(f"{k},{xx * 60},{xx},{ss}\n")
     ref = tmp_path / "ref.csv"
-    ref.write_text("# digitized by hand: test data, not an experiment\nrevolutions,S\n"
-                   + "".join(f"{xx},{ss + 0.01}\n" for xx, ss in zip(x[::5], S[::5])))
+    ref.write_text(
+        "# digitized by hand: test data, not an experiment\nrevolutions,S\n"
+        + "".join(f"{xx},{ss + 0.01}\n" for xx, ss in zip(x[::5], S[::5]))
+    )
     js = tmp_path / "v.json"
-    assert main(["validate", str(s), "--labels", "dry", "--reference", f"dry={ref}",
-                 "--json", str(js)]) == 0
+    assert (
+        main(
+            ["validate", str(s), "--labels", "dry", "--reference", f"dry={ref}", "--json", str(js)]
+        )
+        == 0
+    )
     import json
+
     res = json.loads(js.read_text())
     assert res["references"][0]["rms_difference"] == pytest.approx(0.01, abs=1e-9)
     assert res["references"][0]["plateau_difference"] == pytest.approx(-0.01, abs=1e-9)
     assert {c["check"]: c["result"] for c in res["checks"]}["S0"] == "pass"
     # a run that starts mixed fails the S0 check -> exit status 1
     bad = tmp_path / "bad.csv"
-    bad.write_text("step,time,revolutions,S\n" + "".join(
-        f"{k},{k},{k / 10},0.1\n" for k in range(10)))
+    bad.write_text(
+        "step,time,revolutions,S\n" + "".join(f"{k},{k},{k / 10},0.1\n" for k in range(10))
+    )
     assert main(["validate", str(bad)]) == 1
     assert "FAIL  S0" in capsys.readouterr().out
 
@@ -133,13 +185,26 @@ def test_report_on_dry_and_wet_runs(tmp_path: Path):
     dry = make_run(tmp_path / "runs" / "drum_dry_test", 8, 0.4, 4)
     wet = make_run(tmp_path / "runs" / "drum_wet_test", 8, 0.9, 5)
     out = tmp_path / "report"
-    assert main(["report", str(dry), str(wet), "--labels", "dry,wet", "-o", str(out),
-                 "--no-progress"]) == 0
-    for name in ("summary.md", "summary.html", "segregation.png", "snapshots.png",
-                 "segregation_dry.csv",
-                 "segregation_wet.csv", "stages.csv", "pattern.csv", "force_stats.csv",
-                 "checks.csv", "contacts_dry.png", "bridges_wet.png", "composition_wet.png",
-                 "force_distribution.png"):
+    assert (
+        main(["report", str(dry), str(wet), "--labels", "dry,wet", "-o", str(out), "--no-progress"])
+        == 0
+    )
+    for name in (
+        "summary.md",
+        "summary.html",
+        "segregation.png",
+        "snapshots.png",
+        "segregation_dry.csv",
+        "segregation_wet.csv",
+        "stages.csv",
+        "pattern.csv",
+        "force_stats.csv",
+        "checks.csv",
+        "contacts_dry.png",
+        "bridges_wet.png",
+        "composition_wet.png",
+        "force_distribution.png",
+    ):
         assert (out / name).is_file(), name
     md = (out / "summary.md").read_text()
     # 8 frames: the steady stages hold fewer than 5 frames, too few for a plateau mean with an
@@ -157,13 +222,18 @@ def test_report_on_dry_and_wet_runs(tmp_path: Path):
 def test_snapshot_animation_info_pattern(tmp_path: Path, capsys):
     run = make_run(tmp_path / "r", 3, 0.5, 6, pairs=False)
     files = [str(p) for p in sorted(run.glob("particles_*.dump"))]
-    assert main(["snapshot", *files, "-o", str(tmp_path / "snap"), "--step", "0,20000",
-                 "--composition"]) == 0
+    assert (
+        main(
+            ["snapshot", *files, "-o", str(tmp_path / "snap"), "--step", "0,20000", "--composition"]
+        )
+        == 0
+    )
     assert (tmp_path / "snap" / "snapshot_20000.png").is_file()
     assert (tmp_path / "snap" / "composition_0.png").is_file()
     gif = tmp_path / "a.gif"
     assert main(["animate", *files, "-o", str(gif), "--no-progress"]) == 0
     from PIL import Image
+
     with Image.open(gif) as im:
         assert im.n_frames == 3
     assert main(["info", files[0]]) == 0
@@ -191,8 +261,22 @@ def test_stages_command_and_multi_frame_gzip_run_folder(tmp_path: Path, capsys):
     (tmp_path / "run" / "dump").mkdir(parents=True)
     write_particles(tmp_path / "run" / "dump" / "particles.dump.gz", frames)
     out = tmp_path / "rep"
-    assert main(["report", str(tmp_path / "run"), "-o", str(out), "--dt", "0.002", "--rpm", "3",
-                 "--no-progress"]) == 0
+    assert (
+        main(
+            [
+                "report",
+                str(tmp_path / "run"),
+                "-o",
+                str(out),
+                "--dt",
+                "0.002",
+                "--rpm",
+                "3",
+                "--no-progress",
+            ]
+        )
+        == 0
+    )
     rows = read_rows(out / "segregation_run.csv")
     assert len(rows) == 8 and float(rows[7]["time"]) == pytest.approx(7.0)
     assert float(rows[7]["revolutions"]) == pytest.approx(7.0 * 3 / 60)
@@ -200,6 +284,7 @@ def test_stages_command_and_multi_frame_gzip_run_folder(tmp_path: Path, capsys):
     capsys.readouterr()
     assert main(["stages", str(out / "segregation_run.csv")]) == 0
     import json
+
     st = json.loads(capsys.readouterr().out)
     assert st["x"] == "revolutions" and st["S0"] == pytest.approx(0.5, abs=1e-12)
 
@@ -246,8 +331,10 @@ def test_report_survives_a_run_stopped_while_writing(tmp_path: Path, capsys):
 def test_empty_frame_gives_an_empty_S_field(tmp_path: Path):
     rng = np.random.default_rng(12)
     pos, radius, types = separated_bed(50, 400, rng)
-    p = write_particles(tmp_path / "particles.dump", [(0, pos[:0], radius[:0], types[:0]),
-                                                      (100, pos, radius, types)])
+    p = write_particles(
+        tmp_path / "particles.dump",
+        [(0, pos[:0], radius[:0], types[:0]), (100, pos, radius, types)],
+    )
     out = tmp_path / "S.csv"
     assert main(["segregation", str(p), "--csv", str(out), "--quiet"]) == 0
     rows = read_rows(out)

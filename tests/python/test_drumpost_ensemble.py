@@ -1,4 +1,5 @@
 """Ensemble aggregation of S(t) and plateau windows on constructed members."""
+
 from __future__ import annotations
 
 import numpy as np
@@ -40,14 +41,12 @@ def test_frames_without_s_are_counted_per_step():
 
 def test_member_with_a_different_output_interval_is_refused_by_name():
     with pytest.raises(ScheduleMismatchError, match=r"dry_s3 \(16 frames.*every 2000"):
-        common_schedule(["dry_s1", "dry_s2", "dry_s3"],
-                        [STEPS, STEPS, np.arange(0, 30001, 2000)])
+        common_schedule(["dry_s1", "dry_s2", "dry_s3"], [STEPS, STEPS, np.arange(0, 30001, 2000)])
 
 
 def test_member_that_stopped_early_is_refused_by_name():
     with pytest.raises(ScheduleMismatchError, match=r"wet_s2 .*ends after step 20000"):
-        aggregate_series(["wet_s1", "wet_s2"], [STEPS, STEPS[:21]],
-                         [np.zeros(31), np.zeros(21)])
+        aggregate_series(["wet_s1", "wet_s2"], [STEPS, STEPS[:21]], [np.zeros(31), np.zeros(21)])
 
 
 def test_members_with_the_same_steps_but_another_time_axis_are_refused():
@@ -77,9 +76,17 @@ def test_plateau_window_is_the_steady_stage_and_is_reported():
 def test_ensemble_plateaus_differing_by_many_se_are_resolved_and_equal_ones_are_not():
     x = np.linspace(0, 3, 91)
     rng = np.random.default_rng(2)
+
     def members(plateau, k=5):
-        return np.array([curve(x, plateau) + 0.003 * rng.standard_normal() +
-                         0.02 * rng.standard_normal(x.size) for _ in range(k)])
+        return np.array(
+            [
+                curve(x, plateau)
+                + 0.003 * rng.standard_normal()
+                + 0.02 * rng.standard_normal(x.size)
+                for _ in range(k)
+            ]
+        )
+
     names = [f"s{j}" for j in range(5)]
     wet, dry, dry2 = (ensemble_plateau(names, x, members(p)) for p in (0.213, 0.258, 0.258))
     assert wet.estimate.kind == "ensemble" and wet.estimate.n == 5

@@ -4,6 +4,7 @@ Synthetic S curves: piecewise-linear shapes of the paper's Fig. 6 plus AR(1) fra
 per-member offset (what different insertion seeds give); the expected verdicts follow from the
 constructed plateaus and noise levels, not from drumpost output.
 """
+
 from __future__ import annotations
 
 import math
@@ -19,7 +20,7 @@ WET = [(0, 0.5), (1, 0.18), (2.0, 0.213), (6, 0.213)]  # rises slightly after it
 
 
 def noise(rng, n, sigma, rho=0.5):
-    e = rng.standard_normal(n) * sigma * math.sqrt(1 - rho ** 2)
+    e = rng.standard_normal(n) * sigma * math.sqrt(1 - rho**2)
     y = np.empty(n)
     y[0] = rng.standard_normal() * sigma
     for i in range(1, n):
@@ -32,13 +33,23 @@ def series(label, knots, rng=None, sigma=0.0, offset=0.0):
     if rng is not None:
         S = S + noise(rng, X.size, sigma)
     S[0] = np.interp(0, *zip(*knots))  # the constructed initial state has no noise
-    return Series(label, [{"step": 1000 * k, "time": 60 * x, "revolutions": x, "S": s}
-                          for k, (x, s) in enumerate(zip(X, S))])
+    return Series(
+        label,
+        [
+            {"step": 1000 * k, "time": 60 * x, "revolutions": x, "S": s}
+            for k, (x, s) in enumerate(zip(X, S))
+        ],
+    )
 
 
 def ensemble(label, knots, rng, k=4, sigma=0.008, spread=0.004):
-    return Group(label, [series(f"{label}_s{j}", knots, rng, sigma, spread * rng.standard_normal())
-                         for j in range(k)])
+    return Group(
+        label,
+        [
+            series(f"{label}_s{j}", knots, rng, sigma, spread * rng.standard_normal())
+            for j in range(k)
+        ],
+    )
 
 
 def by_key(checks):
@@ -57,8 +68,7 @@ def test_single_runs_with_overlapping_bands_resolve_wet_below_dry():
 def test_equal_plateaus_are_not_resolved_and_swapped_labels_fail():
     rng = np.random.default_rng(41)
     same = [(0, 0.5), (1, 0.25), (6, 0.25)]
-    c = by_key(qualitative_checks([series("dry", same, rng, 0.02),
-                                   series("wet", same, rng, 0.02)]))
+    c = by_key(qualitative_checks([series("dry", same, rng, 0.02), series("wet", same, rng, 0.02)]))
     assert c[("wet < dry", "dry vs wet")].result == "not resolved"
     c = by_key(qualitative_checks([series("dry", WET, rng, 0.02), series("wet", DRY, rng, 0.02)]))
     assert c[("wet < dry", "dry vs wet")].result == "FAIL"

@@ -1,4 +1,5 @@
 """Force networks of a hand-built configuration: expected segments and statistics."""
+
 from __future__ import annotations
 
 from pathlib import Path
@@ -24,11 +25,19 @@ PAIRS = [(1, 2, (-2.0, 0, 0)), (1, 3, (0.3, 0, -1.0)), (2, 4, (0, 0, 0.01))]
 
 
 def write_inputs(tmp_path: Path, bridge_hist=None, pairs=PAIRS):
-    parts = np.column_stack([np.arange(1, 6), [1, 1, 2, 2, 2], RAD, POS, np.zeros((5, 3)),
-                             [0, 1, 0, 1, 0]])
-    pp = write_text_dump(tmp_path / "particles_100.dump", [{
-        "step": 100, "data": parts,
-        "columns": ["id", "type", "radius", "x", "y", "z", "vx", "vy", "vz", "c_nbridge"]}])
+    parts = np.column_stack(
+        [np.arange(1, 6), [1, 1, 2, 2, 2], RAD, POS, np.zeros((5, 3)), [0, 1, 0, 1, 0]]
+    )
+    pp = write_text_dump(
+        tmp_path / "particles_100.dump",
+        [
+            {
+                "step": 100,
+                "data": parts,
+                "columns": ["id", "type", "radius", "x", "y", "z", "vx", "vy", "vz", "c_nbridge"],
+            }
+        ],
+    )
     rows = []
     for k, (i, j, f) in enumerate(pairs):
         xi, xj = POS[i - 1], POS[j - 1]
@@ -40,10 +49,17 @@ def write_inputs(tmp_path: Path, bridge_hist=None, pairs=PAIRS):
             row.append(bridge_hist[k])
         rows.append(row + [delta])
     ncol = len(rows[0])
-    pairs = write_text_dump(tmp_path / "pairs_100.dump", [{
-        "step": 100, "data": np.array(rows), "columns": [f"c_pgl[{k}]" for k in
-                                                          range(1, ncol + 1)]}],
-        label="ENTRIES")
+    pairs = write_text_dump(
+        tmp_path / "pairs_100.dump",
+        [
+            {
+                "step": 100,
+                "data": np.array(rows),
+                "columns": [f"c_pgl[{k}]" for k in range(1, ncol + 1)],
+            }
+        ],
+        label="ENTRIES",
+    )
     return pp, pairs
 
 
@@ -51,9 +67,12 @@ def wet_pack_history_names(tmp_path: Path, compute_keywords: str):
     """Log of the pack's wet model set with a pair compute; returns (run info, history names)."""
     from drumpost.pairs import history_names_for
     from drumpost.runinfo import parse_log
+
     log = tmp_path / "log.liggghts"
-    log.write_text("pair_style gran model lsd tangential lsd cohesion liquid_bridge "
-                   f"rolling_friction lsd\ncompute pgl all pair/gran/local {compute_keywords}\n")
+    log.write_text(
+        "pair_style gran model lsd tangential lsd cohesion liquid_bridge "
+        f"rolling_friction lsd\ncompute pgl all pair/gran/local {compute_keywords}\n"
+    )
     info = parse_log(log)
     return info, history_names_for(info.pair_models)
 
@@ -94,8 +113,7 @@ def test_bridge_force_column_separates_touching_bridges(tmp_path: Path):
     # bridge: force on 1 along n = +z is -1.0 (contact) + 0.2 (bridge) = -0.8 N -> give that.
     wet_pairs = [(1, 2, (-2.0, 0, 0)), (1, 3, (0.0, 0, -0.8)), (2, 4, (0, 0, 0.01))]
     pp, pairs = write_inputs(tmp_path, bridge_hist=[0.0, 0.2, 0.01], pairs=wet_pairs)
-    lay = PairLayout.parse("pos id force force_normal force_tangential history delta",
-                           "F_bridge")
+    lay = PairLayout.parse("pos id force force_normal force_tangential history delta", "F_bridge")
     particles = next(iter_particle_frames([pp]))
     pf = next(iter_pair_frames([pairs], lay))
     net = build_networks(pf, particles, bridge_column="F_bridge")
@@ -107,9 +125,17 @@ def test_bridge_force_column_separates_touching_bridges(tmp_path: Path):
 def test_positions_from_particle_dump_when_pairs_lack_pos(tmp_path: Path):
     pp, _ = write_inputs(tmp_path)
     rows = [[2, 1, 2.0, 0, 0, 0.1e-3]]  # id1 id2 fx fy fz delta: the (1,2) contact seen from 2
-    p = write_text_dump(tmp_path / "pairs_x.dump", [{"step": 100, "data": np.array(rows),
-                                                     "columns": ["id1", "id2", "fx", "fy", "fz",
-                                                                 "delta"]}], label="ENTRIES")
+    p = write_text_dump(
+        tmp_path / "pairs_x.dump",
+        [
+            {
+                "step": 100,
+                "data": np.array(rows),
+                "columns": ["id1", "id2", "fx", "fy", "fz", "delta"],
+            }
+        ],
+        label="ENTRIES",
+    )
     particles = next(iter_particle_frames([pp]))
     net = build_networks(next(iter_pair_frames([p])), particles)
     np.testing.assert_allclose(net.contacts.p1 * 1e3, [[3.9, 0]], atol=1e-9)
@@ -123,9 +149,23 @@ def test_positions_from_particle_dump_when_pairs_lack_pos(tmp_path: Path):
 def test_forces_command_writes_stats(tmp_path: Path):
     pp, pairs = write_inputs(tmp_path)
     out = tmp_path / "stats.csv"
-    rc = main(["forces", str(pairs), "--particles", str(pp), "--stats", str(out),
-               "--contacts-plot", str(tmp_path / "c.png"), "--bridges-plot",
-               str(tmp_path / "b.png"), "--histogram", str(tmp_path / "h.png"), "--no-progress"])
+    rc = main(
+        [
+            "forces",
+            str(pairs),
+            "--particles",
+            str(pp),
+            "--stats",
+            str(out),
+            "--contacts-plot",
+            str(tmp_path / "c.png"),
+            "--bridges-plot",
+            str(tmp_path / "b.png"),
+            "--histogram",
+            str(tmp_path / "h.png"),
+            "--no-progress",
+        ]
+    )
     assert rc == 0
     head, vals = out.read_text().splitlines()[:2]
     d = dict(zip(head.split(","), vals.split(",")))
@@ -140,22 +180,42 @@ def test_pack_bridge_history_named_from_the_log(tmp_path: Path):
     # wet model of the pack: history = liquid_bridge, then tangential lsd, then rolling lsd,
     # in LIGGGHTS' registration order (surface, normal, cohesion, tangential, rolling)
     info, names = wet_pack_history_names(tmp_path, "pos id force history delta")
-    assert names[:8] == ("lb_state", "lb_beta", "lb_slope", "lb_volume", "lb_drupt",
-                         "lb_fstatic", "lb_fviscous", "lb_step")
+    assert names[:8] == (
+        "lb_state",
+        "lb_beta",
+        "lb_slope",
+        "lb_volume",
+        "lb_drupt",
+        "lb_fstatic",
+        "lb_fviscous",
+        "lb_step",
+    )
     n_hist = len(names)
     # pairs: (1,2) dry contact; (1,3) touching with a bridge of 0.15 + 0.05 N, contact 1 N
     # (so F.n = -1 + 0.2 = -0.8); (2,4) separated bridge 0.01 N static only
-    spec = [(1, 2, (-2.0, 0, 0), 0, 0.0, 0.0), (1, 3, (0, 0, -0.8), 1, 0.15, 0.05),
-            (2, 4, (0, 0, 0.01), 1, 0.01, 0.0)]
+    spec = [
+        (1, 2, (-2.0, 0, 0), 0, 0.0, 0.0),
+        (1, 3, (0, 0, -0.8), 1, 0.15, 0.05),
+        (2, 4, (0, 0, 0.01), 1, 0.01, 0.0),
+    ]
     rows = []
     for i, j, f, state, fs, fv in spec:
         xi, xj = POS[i - 1], POS[j - 1]
         hist = [state, 0.3, 0, 1e-12, 1e-4, fs, fv, 7] + [0.0] * (n_hist - 8)
-        rows.append([*xi, *xj, i, j, 0, *f, *hist, RAD[i - 1] + RAD[j - 1]
-                     - np.linalg.norm(xj - xi)])
-    p = write_text_dump(tmp_path / "pairs_100.dump", [{
-        "step": 100, "data": np.array(rows),
-        "columns": [f"c_pgl[{k}]" for k in range(1, 12 + n_hist + 2)]}], label="ENTRIES")
+        rows.append(
+            [*xi, *xj, i, j, 0, *f, *hist, RAD[i - 1] + RAD[j - 1] - np.linalg.norm(xj - xi)]
+        )
+    p = write_text_dump(
+        tmp_path / "pairs_100.dump",
+        [
+            {
+                "step": 100,
+                "data": np.array(rows),
+                "columns": [f"c_pgl[{k}]" for k in range(1, 12 + n_hist + 2)],
+            }
+        ],
+        label="ENTRIES",
+    )
     pf = next(iter_pair_frames([p], None, info.pair_computes, names))
     assert pf.values["lb_fstatic"][1] == 0.15 and pf.values["lsd_roll_step"][0] == 0.0
     pp, _ = write_inputs(tmp_path)
@@ -183,12 +243,29 @@ def test_pair_written_by_two_mpi_ranks_counts_once(tmp_path: Path):
 def test_leading_part_of_the_history_block_is_named(tmp_path: Path):
     # the wet drum case dumps only the first 8 history values (the bridge's) of its compute
     info, names = wet_pack_history_names(
-        tmp_path, "pos id force force_normal force_tangential history")
+        tmp_path, "pos id force force_normal force_tangential history"
+    )
     xi, xj = POS[1], POS[3]
-    row = [*xi, *xj, 2, 4, 0, 0, 0, 0.01, 0, 0, 0.01, 0, 0, 0] + [1, 0.3, 0, 1e-12, 1e-4, 0.01,
-                                                                   0.0, 7]
-    p = write_text_dump(tmp_path / "pairs_100.dump", [{
-        "step": 100, "data": np.array([row]),
-        "columns": [f"c_pgl[{k}]" for k in range(1, 18 + 8 + 1)]}], label="ENTRIES")
+    row = [*xi, *xj, 2, 4, 0, 0, 0, 0.01, 0, 0, 0.01, 0, 0, 0] + [
+        1,
+        0.3,
+        0,
+        1e-12,
+        1e-4,
+        0.01,
+        0.0,
+        7,
+    ]
+    p = write_text_dump(
+        tmp_path / "pairs_100.dump",
+        [
+            {
+                "step": 100,
+                "data": np.array([row]),
+                "columns": [f"c_pgl[{k}]" for k in range(1, 18 + 8 + 1)],
+            }
+        ],
+        label="ENTRIES",
+    )
     pf = next(iter_pair_frames([p], None, info.pair_computes, names))
     assert pf.values["lb_fstatic"][0] == 0.01 and pf.values["lb_step"][0] == 7

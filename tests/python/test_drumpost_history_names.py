@@ -1,5 +1,6 @@
 """drumpost names the history columns of a pair dump from the log's pair_style; its table must be
 the one the pack's LIGGGHTS adapters register (their add_history_value calls, in order)."""
+
 from __future__ import annotations
 
 import re
@@ -23,7 +24,7 @@ def registered_history(header: Path, prefix: str) -> tuple[str, ...]:
     first, last = text.index("add_history_value"), text.rindex("add_history_value")
     # from just before the first call (the bridge adapter lists its names in an array there)
     # to the end of the line of the last one
-    ctor = text[max(0, first - 600):text.index("\n", last)]
+    ctor = text[max(0, first - 600) : text.index("\n", last)]
     names = re.findall(r'"(' + prefix + r'\w+)"', ctor)
     return tuple(dict.fromkeys(names))
 

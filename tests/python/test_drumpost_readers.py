@@ -1,5 +1,6 @@
 """Readers: dump custom (one/many frames, gzip), dump local of pair/gran/local, .vtu, logs;
 documented errors for truncated and malformed files."""
+
 from __future__ import annotations
 
 import gzip
@@ -29,7 +30,8 @@ ITEM: ATOMS id type radius x y z vx vy vz c_nbridge
 
 def frame_text(step: int, rows) -> str:
     return HEADER.format(step=step, n=len(rows)) + "".join(
-        " ".join(str(v) for v in r) + "\n" for r in rows)
+        " ".join(str(v) for v in r) + "\n" for r in rows
+    )
 
 
 ROWS = [
@@ -64,8 +66,10 @@ def test_multi_frame_text_and_gzip_read_the_same(tmp_path: Path):
 
 def test_columns_found_by_name_not_position(tmp_path: Path):
     p = tmp_path / "p.txt"
-    p.write_text("ITEM: TIMESTEP\n5\nITEM: NUMBER OF ATOMS\n1\nITEM: BOX BOUNDS ff ff ff\n"
-                 "-1 1\n-1 1\n-1 1\nITEM: ATOMS z x diameter type y id\n0.3 0.1 0.004 2 0.2 7\n")
+    p.write_text(
+        "ITEM: TIMESTEP\n5\nITEM: NUMBER OF ATOMS\n1\nITEM: BOX BOUNDS ff ff ff\n"
+        "-1 1\n-1 1\n-1 1\nITEM: ATOMS z x diameter type y id\n0.3 0.1 0.004 2 0.2 7\n"
+    )
     f = next(iter_particle_frames([p]))
     np.testing.assert_allclose(f.pos[0], [0.1, 0.2, 0.3])
     assert f.radius[0] == pytest.approx(0.002) and f.ids[0] == 7 and f.types[0] == 2
@@ -73,8 +77,10 @@ def test_columns_found_by_name_not_position(tmp_path: Path):
 
 def test_scaled_coordinates_use_the_box(tmp_path: Path):
     p = tmp_path / "p.txt"
-    p.write_text("ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n1\nITEM: BOX BOUNDS ff ff ff\n"
-                 "-0.2 0.2\n0 0.01\n-0.4 0\nITEM: ATOMS id xs ys zs\n1 0.25 0.5 1.0\n")
+    p.write_text(
+        "ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n1\nITEM: BOX BOUNDS ff ff ff\n"
+        "-0.2 0.2\n0 0.01\n-0.4 0\nITEM: ATOMS id xs ys zs\n1 0.25 0.5 1.0\n"
+    )
     f = next(iter_particle_frames([p]))
     np.testing.assert_allclose(f.pos[0], [-0.1, 0.005, 0.0])
 
@@ -132,8 +138,10 @@ def test_not_a_dump_and_bad_header(tmp_path: Path):
 
 def test_missing_columns_name_file_and_header_line(tmp_path: Path):
     p = tmp_path / "nox.dump"
-    p.write_text("ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n1\nITEM: BOX BOUNDS ff ff ff\n"
-                 "-1 1\n-1 1\n-1 1\nITEM: ATOMS id type y z\n1 1 0 0\n")
+    p.write_text(
+        "ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n1\nITEM: BOX BOUNDS ff ff ff\n"
+        "-1 1\n-1 1\n-1 1\nITEM: ATOMS id type y z\n1 1 0 0\n"
+    )
     with pytest.raises(MissingColumnError, match=r"nox\.dump:9: .*'x y z'"):
         list(iter_particle_frames([p]))
 
@@ -141,9 +149,11 @@ def test_missing_columns_name_file_and_header_line(tmp_path: Path):
 # --------------------------------------------------------------------------- pair dumps
 def pair_dump_text(step: int, rows) -> str:
     cols = " ".join(f"c_pgl[{k}]" for k in range(1, 20))
-    head = (f"ITEM: TIMESTEP\n{step}\nITEM: NUMBER OF ENTRIES\n{len(rows)}\n"
-            "ITEM: BOX BOUNDS ff ff ff\n-0.3 0.3\n-0.0075 0.0075\n-0.3 0.3\n"
-            f"ITEM: ENTRIES {cols}\n")
+    head = (
+        f"ITEM: TIMESTEP\n{step}\nITEM: NUMBER OF ENTRIES\n{len(rows)}\n"
+        "ITEM: BOX BOUNDS ff ff ff\n-0.3 0.3\n-0.0075 0.0075\n-0.3 0.3\n"
+        f"ITEM: ENTRIES {cols}\n"
+    )
     return head + "".join(" ".join(repr(float(v)) for v in r) + "\n" for r in rows)
 
 
@@ -153,13 +163,24 @@ def test_pair_dump_columns_follow_compute_order(tmp_path: Path):
     p = tmp_path / "pairs_0.dump"
     p.write_text(pair_dump_text(0, [row]))
     f = next(iter_pair_frames([p]))
-    expect = {"x1": 1, "z2": 6, "id1": 7, "id2": 8, "periodic": 9, "fx": 10, "fz": 12,
-              "fnx": 13, "ftz": 18, "delta": 19}
+    expect = {
+        "x1": 1,
+        "z2": 6,
+        "id1": 7,
+        "id2": 8,
+        "periodic": 9,
+        "fx": 10,
+        "fz": 12,
+        "fnx": 13,
+        "ftz": 18,
+        "delta": 19,
+    }
     for k, v in expect.items():
         assert f.values[k][0] == v, k
     # keyword order on the command line does not matter (LIGGGHTS fixed order)
-    g = next(iter_pair_frames([p], PairLayout.parse("delta force_tangential force_normal force "
-                                                    "id pos")))
+    g = next(
+        iter_pair_frames([p], PairLayout.parse("delta force_tangential force_normal force id pos"))
+    )
     assert g.values["delta"][0] == 19 and g.values["x1"][0] == 1
 
 
@@ -190,11 +211,18 @@ def test_pair_layout_mismatch_is_explained(tmp_path: Path):
 # --------------------------------------------------------------------------- vtu and logs
 def test_vtu_particles_via_meshio(tmp_path: Path):
     import meshio
+
     pts = np.array([[0.1, 0.0, -0.1], [-0.1, 0.001, -0.12]])
-    mesh = meshio.Mesh(pts, [("vertex", np.array([[0], [1]]))],
-                       point_data={"id": np.array([1.0, 2.0]), "type": np.array([1.0, 2.0]),
-                                   "radius": np.array([0.002, 0.001]),
-                                   "v": np.array([[0, 0, 1.0], [0, 2.0, 0]])})
+    mesh = meshio.Mesh(
+        pts,
+        [("vertex", np.array([[0], [1]]))],
+        point_data={
+            "id": np.array([1.0, 2.0]),
+            "type": np.array([1.0, 2.0]),
+            "radius": np.array([0.002, 0.001]),
+            "v": np.array([[0, 0, 1.0], [0, 2.0, 0]]),
+        },
+    )
     p = tmp_path / "particles_4000.vtu"
     meshio.write(p, mesh)
     f = read_vtu_particles(p)
@@ -266,7 +294,9 @@ Loop time of 1
     np.testing.assert_array_equal(info.thermo["Step"], [0, 2000, 4000])
     np.testing.assert_array_equal(info.thermo["revs"], [0, 0.01, 0.02])
     ta = TimeAxis.build(None, None, 0, info)
-    assert ta.time(1000) == pytest.approx(0.5) and ta.revolutions(3000, None) == pytest.approx(0.015)
+    assert ta.time(1000) == pytest.approx(0.5) and ta.revolutions(3000, None) == pytest.approx(
+        0.015
+    )
 
 
 def test_needed_columns_only_still_report_bad_values(tmp_path: Path):

@@ -1,5 +1,6 @@
 """drumpost on real LIGGGHTS output (tests/python/data/drumpost_wet_test, see its README),
 checked against what LIGGGHTS states independently in the same files."""
+
 from __future__ import annotations
 
 import gzip
@@ -21,14 +22,16 @@ DATA = Path(__file__).parent / "data" / "drumpost_wet_test"
 
 def plain_rows(name: str):
     """The particle table by plain string splitting (independent of drumpost's reader)."""
-    lines = gzip.open(DATA / name, "rt").read().splitlines()
+    with gzip.open(DATA / name, "rt") as fh:
+        lines = fh.read().splitlines()
     head = lines[8].split()[2:]
     return head, [list(map(float, ln.split())) for ln in lines[9:]]
 
 
 def printed(pattern: str) -> str:
     """A value from a line the case printed ('drum: ...'), not from the echoed command."""
-    text = gzip.open(DATA / "log.liggghts.gz", "rt").read()
+    with gzip.open(DATA / "log.liggghts.gz", "rt") as fh:
+        text = fh.read()
     return re.search(r"^drum: .*" + pattern, text, re.M).group(1)
 
 
@@ -39,7 +42,9 @@ def test_separated_fill_gives_the_analytic_S0():
     large = r > 0.0015
     # the case prints its counts; the fill put all large right and all small left of x = 0
     assert (int((~large).sum()), int(large.sum())) == (
-        int(printed(r"N_small = (\d+)")), int(printed(r"N_large = (\d+)")))
+        int(printed(r"N_small = (\d+)")),
+        int(printed(r"N_large = (\d+)")),
+    )
     assert np.all(x[large] > 0) and np.all(x[~large] < 0)
     # fully separated: S = sqrt(a (1 - a)) with a = 8 N_L / (8 N_L + N_S) (docs, derivation)
     a = 8 * large.sum() / (8 * large.sum() + (~large).sum())
@@ -47,15 +52,27 @@ def test_separated_fill_gives_the_analytic_S0():
     geo = DrumGeometry(radius=float(printed(r"D = (\S+) m")) / 2)
     for cell in (0.02, 0.004):
         S = segregation_of_frame(fr, geometry=geo, cell=cell).index()
-        assert S == pytest.approx(np.sqrt(a * (1 - a)), abs=1e-12)
+        assert pytest.approx(np.sqrt(a * (1 - a)), abs=1e-12) == S
 
 
 def test_pair_dump_matches_particle_dump_and_contact_counts():
     log = parse_log(DATA / "log.liggghts.gz")
-    assert log.pair_computes["pgl"] == ["pos", "id", "force", "force_normal",
-                                        "force_tangential", "delta"]
-    pf = next(iter_pair_frames([DATA / "pairs_8445.dump.gz"], None, log.pair_computes,
-                               history_names_for(log.pair_models)))
+    assert log.pair_computes["pgl"] == [
+        "pos",
+        "id",
+        "force",
+        "force_normal",
+        "force_tangential",
+        "delta",
+    ]
+    pf = next(
+        iter_pair_frames(
+            [DATA / "pairs_8445.dump.gz"],
+            None,
+            log.pair_computes,
+            history_names_for(log.pair_models),
+        )
+    )
     fr = next(iter_particle_frames([DATA / "particles_8445.dump.gz"]))
     assert pf.step == fr.step == 8445
     # centres in the pair dump are the particles' centres (ids and pos columns mapped right)
@@ -66,8 +83,7 @@ def test_pair_dump_matches_particle_dump_and_contact_counts():
     np.testing.assert_allclose(pf.vec("x2", "y2", "z2"), fr.pos[k2], atol=2e-8)
     # delta is r1 + r2 - distance (6 printed digits)
     dist = np.linalg.norm(fr.pos[k2] - fr.pos[k1], axis=1)
-    np.testing.assert_allclose(pf.values["delta"], fr.radius[k1] + fr.radius[k2] - dist,
-                               atol=1e-7)
+    np.testing.assert_allclose(pf.values["delta"], fr.radius[k1] + fr.radius[k2] - dist, atol=1e-7)
     # touching pairs = sum of compute contact/atom over the particles / 2
     net = build_networks(pf, fr)
     head, rows = plain_rows("particles_8445.dump.gz")

@@ -1,10 +1,11 @@
 """Segregation index (Gao et al. 2011, Eq. 5-7) against answers derived by hand."""
+
 from __future__ import annotations
 
 import numpy as np
 import pytest
-
 from drumpost_testdata import bed_points, separated_bed
+
 from drumpost.errors import OptionError
 from drumpost.geometry import DrumGeometry
 from drumpost.particles import ParticleFrame
@@ -13,8 +14,9 @@ from drumpost.species import SpeciesSpec
 
 
 def frame(pos, radius, types) -> ParticleFrame:
-    return ParticleFrame(step=0, pos=pos, ids=np.arange(1, len(pos) + 1), types=types,
-                         radius=radius)
+    return ParticleFrame(
+        step=0, pos=pos, ids=np.arange(1, len(pos) + 1), types=types, radius=radius
+    )
 
 
 def test_fully_separated_equal_volumes_gives_exactly_one_half():
@@ -25,7 +27,7 @@ def test_fully_separated_equal_volumes_gives_exactly_one_half():
     rng = np.random.default_rng(1)
     pos, radius, types = separated_bed(1200, 9600, rng)
     S = segregation_of_frame(frame(pos, radius, types)).index()
-    assert S == pytest.approx(0.5, abs=1e-12)
+    assert pytest.approx(0.5, abs=1e-12) == S
 
 
 def test_fully_separated_unequal_volumes_gives_sqrt_abar_one_minus_abar():
@@ -35,7 +37,7 @@ def test_fully_separated_unequal_volumes_gives_sqrt_abar_one_minus_abar():
     rng = np.random.default_rng(2)
     pos, radius, types = separated_bed(1000, 4000, rng)
     S = segregation_of_frame(frame(pos, radius, types)).index()
-    assert S == pytest.approx(np.sqrt(2 / 9), abs=1e-12)
+    assert pytest.approx(np.sqrt(2 / 9), abs=1e-12) == S
 
 
 def test_hand_computed_three_cells():
@@ -43,10 +45,14 @@ def test_hand_computed_three_cells():
     # cell B [20,40) mm: two 4 mm -> N = 16, a = 1;  cell C [-20,0) mm: sixteen 2 mm -> a = 0
     # a_bar = (8 + 16) / 48 = 1/2, k_i = 1/3 each, S^2 = (0 + 1/4 + 1/4)/3 = 1/6.
     pts, rad = [], []
-    pts += [(0.010, 0, -0.010)]; rad += [0.002]
-    pts += [(0.002 + 0.002 * i, 0, -0.005) for i in range(8)]; rad += [0.001] * 8
-    pts += [(0.025, 0, -0.010), (0.035, 0, -0.010)]; rad += [0.002] * 2
-    pts += [(-0.001 - 0.001 * i, 0, -0.015) for i in range(16)]; rad += [0.001] * 16
+    pts += [(0.010, 0, -0.010)]
+    rad += [0.002]
+    pts += [(0.002 + 0.002 * i, 0, -0.005) for i in range(8)]
+    rad += [0.001] * 8
+    pts += [(0.025, 0, -0.010), (0.035, 0, -0.010)]
+    rad += [0.002] * 2
+    pts += [(-0.001 - 0.001 * i, 0, -0.015) for i in range(16)]
+    rad += [0.001] * 16
     pos, radius = np.array(pts), np.array(rad)
     types = np.where(radius > 0.0015, 1, 2)
     cs = segregation_of_frame(frame(pos, radius, types))
@@ -64,7 +70,6 @@ def test_uniform_random_mix_matches_binomial_expectation():
     rng = np.random.default_rng(3)
     N, p = 3000, 0.3
     pos = bed_points(N, rng)
-    radius = np.full(N, 0.001)
     xz = DrumGeometry().project(pos)
     M = cell_stats(xz, np.ones(N), np.zeros(N, bool)).n_equiv.size
     expect = p * (1 - p) * (M - 1) / N
@@ -141,6 +146,7 @@ def test_random_mix_reference_matches_the_binomial_expectation():
     # exactly): E[(a_i - p)^2] = p(1-p)/n_i (N-n_i)/(N-1), so
     # E[S^2] = sum (n_i/N) p(1-p)/n_i (N-n_i)/(N-1) = p(1-p)(M-1)/(N-1)
     from drumpost.segregation import random_mix_reference
+
     rng = np.random.default_rng(7)
     N = 3000
     pos = bed_points(N, rng)
@@ -155,8 +161,9 @@ def test_random_mix_reference_matches_the_binomial_expectation():
     assert std > 0
 
 
-def test_auto_cell_keeps_the_seed_ratio_but_two_large_diameters():
+def test_auto_cell_keeps_the_paper_ratio_but_two_large_diameters():
     from drumpost.segregation import auto_cell
+
     two_sizes = frame(np.zeros((2, 3)), np.array([0.001, 0.002]), np.array([2, 1]))
     assert auto_cell(DrumGeometry(radius=0.25), two_sizes) == pytest.approx(0.02)  # 500/25 mm
     assert auto_cell(DrumGeometry(radius=0.024), two_sizes) == pytest.approx(0.008)  # 2 x 4 mm

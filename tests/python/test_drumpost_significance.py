@@ -4,6 +4,7 @@ References independent of drumpost: scipy's Student t and Welch test, the analyt
 the mean of an AR(1) process, sigma^2/n (1 + rho)/(1 - rho), and binomial counting for the
 coverage of confidence intervals. Every random draw uses a fixed RNG seed.
 """
+
 from __future__ import annotations
 
 import math
@@ -13,15 +14,23 @@ import pytest
 from scipy import stats
 
 from drumpost.errors import DrumpostError
-from drumpost.significance import (NOT_RESOLVED, RESOLVED_GREATER, RESOLVED_LESS, Estimate,
-                                   compare, ensemble_mean, integrated_autocorrelation_time,
-                                   t_cdf, t_quantile, time_average)
+from drumpost.significance import (
+    NOT_RESOLVED,
+    RESOLVED_GREATER,
+    RESOLVED_LESS,
+    Estimate,
+    compare,
+    ensemble_mean,
+    integrated_autocorrelation_time,
+    t_cdf,
+    t_quantile,
+    time_average,
+)
 
 
-def ar1(rng: np.random.Generator, n: int, rho: float, draws: int, sigma: float = 1.0
-        ) -> np.ndarray:
+def ar1(rng: np.random.Generator, n: int, rho: float, draws: int, sigma: float = 1.0) -> np.ndarray:
     """(draws, n) stationary AR(1) series with marginal standard deviation sigma."""
-    e = rng.standard_normal((draws, n)) * sigma * math.sqrt(1 - rho ** 2)
+    e = rng.standard_normal((draws, n)) * sigma * math.sqrt(1 - rho**2)
     y = np.empty_like(e)
     y[:, 0] = rng.standard_normal(draws) * sigma
     for i in range(1, n):
@@ -49,7 +58,7 @@ def test_white_noise_standard_error_is_sigma_over_root_n():
     rng = np.random.default_rng(20111)
     n, sigma = 400, 0.03
     est = [time_average(0.2 + sigma * rng.standard_normal(n)) for _ in range(300)]
-    rms_se = math.sqrt(np.mean([e.se ** 2 for e in est]))
+    rms_se = math.sqrt(np.mean([e.se**2 for e in est]))
     # per draw SE^2 has ~n/7 dof (relative sd ~ 0.19); over 300 draws 3.3 sigma ~ 4 %
     assert rms_se == pytest.approx(sigma / math.sqrt(n), rel=0.05)
     assert np.median([e.tau for e in est]) == pytest.approx(0.5, abs=0.05)
@@ -65,7 +74,7 @@ def test_ar1_standard_error_matches_the_analytic_variance_of_the_mean(rho):
     analytic = sigma * math.sqrt((1 + rho) / (1 - rho) / n)
     # the test's own draws follow the analytic value (checks the generator)
     assert float(np.std(Y.mean(axis=1))) == pytest.approx(analytic, rel=0.15)
-    rms_se = math.sqrt(np.mean([e.se ** 2 for e in est]))
+    rms_se = math.sqrt(np.mean([e.se**2 for e in est]))
     # SE^2 per draw has ~n/(2M+1) ~ 20 dof at rho 0.8: over 300 draws 3 sigma ~ 5 % on SE^2,
     # 2.5 % on SE; allowed 6 % for the remaining O((M/n)^2) bias of the window estimate
     assert rms_se == pytest.approx(analytic, rel=0.06)
@@ -88,7 +97,7 @@ def test_sokal_window_satisfies_its_rule():
     rng = np.random.default_rng(3)
     y = ar1(rng, 2000, 0.9, 1)[0]
     tau, M, found = integrated_autocorrelation_time(y, c=6.0)
-    assert found and M >= 6.0 * tau and M < 1000
+    assert found and 6.0 * tau <= M and M < 1000
     assert tau == pytest.approx(0.5 * 1.9 / 0.1, rel=0.35)  # 9.5 frames, one draw
 
 
@@ -109,8 +118,9 @@ def test_three_standard_errors_resolve_and_half_a_standard_error_does_not():
     se = 0.004
     comb = math.sqrt(2) * se
     lo = compare(_est(0.213, se), _est(0.213 + 3 * comb, se))
-    assert lo.verdict == RESOLVED_LESS and lo.describe("S_wet", "S_dry") == \
-        "resolved: S_wet < S_dry"
+    assert (
+        lo.verdict == RESOLVED_LESS and lo.describe("S_wet", "S_dry") == "resolved: S_wet < S_dry"
+    )
     assert lo.difference == pytest.approx(-3 * comb) and lo.se == pytest.approx(comb)
     hi = compare(_est(0.213 + 3 * comb, se), _est(0.213, se))
     assert hi.verdict == RESOLVED_GREATER and hi.low > 0

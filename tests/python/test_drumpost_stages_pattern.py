@@ -1,10 +1,11 @@
 """Mixing-stage rule on constructed S curves; petal/moon classifier on constructed patterns."""
+
 from __future__ import annotations
 
 import numpy as np
 import pytest
-
 from drumpost_testdata import bed_points
+
 from drumpost.particles import ParticleFrame
 from drumpost.pattern import classify_pattern
 from drumpost.stages import detect_stages, smooth
@@ -60,8 +61,13 @@ def test_smooth_is_a_centred_average():
 
 
 def _frame(pos, large):
-    return ParticleFrame(step=0, pos=pos, ids=np.arange(1, len(pos) + 1),
-                         types=np.where(large, 1, 2), radius=np.where(large, 0.002, 0.001))
+    return ParticleFrame(
+        step=0,
+        pos=pos,
+        ids=np.arange(1, len(pos) + 1),
+        types=np.where(large, 1, 2),
+        radius=np.where(large, 0.002, 0.001),
+    )
 
 
 def _about_centroid(pos):
@@ -110,24 +116,33 @@ def test_random_mix_is_neither():
     assert res.dominant_amplitude < 4 * res.noise_amplitude + 0.02
 
 
-def test_seed_like_curves_pass_the_qualitative_checks_and_violations_fail():
+def test_paper_like_curves_pass_the_qualitative_checks_and_violations_fail():
     from drumpost.series import Series
     from drumpost.validate import qualitative_checks
 
     def series(label, S):
-        return Series(label, [{"step": k, "time": 60 * x, "revolutions": x, "S": s}
-                              for k, (x, s) in enumerate(zip(X, S))])
+        return Series(
+            label,
+            [
+                {"step": k, "time": 60 * x, "revolutions": x, "S": s}
+                for k, (x, s) in enumerate(zip(X, S))
+            ],
+        )
 
     dry = piecewise(X, [(0, 0.5), (1, 0.2), (2.5, 0.15), (6, 0.15)])
     wet = piecewise(X, [(0, 0.5), (1, 0.08), (2.0, 0.11), (6, 0.11)])
-    res = {(c.name, c.run): c.passed for c in qualitative_checks([series("dry", dry),
-                                                                  series("wet", wet)])}
+    res = {
+        (c.name, c.run): c.passed
+        for c in qualitative_checks([series("dry", dry), series("wet", wet)])
+    }
     for run in ("dry", "wet"):
         assert res[("S0", run)] and res[("fast fall", run)] and res[("plateau", run)]
     assert res[("wet < dry", "dry vs wet")]
     # swapped labels: the wet run is now the less mixed one -> that check fails
-    res = {(c.name, c.run): c.passed for c in qualitative_checks([series("dry", wet),
-                                                                  series("wet", dry)])}
+    res = {
+        (c.name, c.run): c.passed
+        for c in qualitative_checks([series("dry", wet), series("wet", dry)])
+    }
     assert res[("wet < dry", "dry vs wet")] is False
     # a slow linear fall never reaches a plateau and is not a fast fall
     slow = piecewise(X, [(0, 0.5), (6, 0.2)])

@@ -3,8 +3,9 @@ ensemble statistics are known in closed form, the error of a setting in referenc
 errors, the rule "within one standard error" and the choice of the cheapest such setting.
 
 Reference members: S_j(t) = b(t) + a_j with a = (-sigma, 0, +sigma): mean b(t), SE = sigma/sqrt(3)
-at every frame. A setting shifted by delta has z(t) = delta / SE everywhere, so z_rms = delta sqrt(3)
-/ sigma and its steady S differs by delta."""
+at every frame. A setting shifted by delta has z(t) = delta / SE everywhere, so
+z_rms = delta sqrt(3) / sigma and its steady S differs by delta."""
+
 from __future__ import annotations
 
 import csv
@@ -20,8 +21,8 @@ import pytest
 REPO = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(REPO / "benchmarks"))
 
-from ensemblekit import report                       # noqa: E402
-from ensemblekit.config import Setting, Study        # noqa: E402
+from ensemblekit import report  # noqa: E402
+from ensemblekit.config import Setting, Study  # noqa: E402
 
 SIGMA = 0.01
 SE = SIGMA / math.sqrt(3)
@@ -29,10 +30,18 @@ REVS = np.arange(61) / 30.0
 
 
 def _study() -> Study:
-    return Study(name="synthetic", preset="test", D=0.04, revolutions=2.0, cases=("dry",),
-                 settings=(Setting(0.1, 1.0), Setting(0.2, 1.0), Setting(0.3, 1.0)),
-                 seed_pairs=((10007, 10009), (10037, 10039), (10061, 10067)), steady_from=1.0,
-                 cell=None, frozen={"dry": ""})
+    return Study(
+        name="synthetic",
+        preset="test",
+        D=0.04,
+        revolutions=2.0,
+        cases=("dry",),
+        settings=(Setting(0.1, 1.0), Setting(0.2, 1.0), Setting(0.3, 1.0)),
+        seed_pairs=((10007, 10009), (10037, 10039), (10061, 10067)),
+        steady_from=1.0,
+        cell=None,
+        frozen={"dry": ""},
+    )
 
 
 def _write_member(root: Path, name: str, S: np.ndarray, cpu: float, dt_steps: int) -> None:
@@ -45,9 +54,21 @@ def _write_member(root: Path, name: str, S: np.ndarray, cpu: float, dt_steps: in
             w.writerow([k * dt_steps, rev * 20.0, rev, s])
     (d / "thermo.csv").write_text("step\n0\n")
     files = {f: hashlib.sha256((d / f).read_bytes()).hexdigest() for f in ("S.csv", "thermo.csv")}
-    res = {"status": "complete", "files": files, "cpu_s": cpu, "ke_mean_J": 1e-6, "kn": 80.0, "dt": 1e-4,
-           "rotation_steps": 60 * dt_steps, "S_last": float(S[-1]), "overlap_mean_rel": 0.003,
-           "overlap_max_rel": 0.04, "bridges_mean": 0.0, "commit": "abc1234", "binary_sha256": "0" * 64}
+    res = {
+        "status": "complete",
+        "files": files,
+        "cpu_s": cpu,
+        "ke_mean_J": 1e-6,
+        "kn": 80.0,
+        "dt": 1e-4,
+        "rotation_steps": 60 * dt_steps,
+        "S_last": float(S[-1]),
+        "overlap_mean_rel": 0.003,
+        "overlap_max_rel": 0.04,
+        "bridges_mean": 0.0,
+        "commit": "abc1234",
+        "binary_sha256": "0" * 64,
+    }
     (d / "member.json").write_text(json.dumps(res))
 
 
@@ -60,7 +81,13 @@ def results(tmp_path: Path) -> Path:
     steps = {"f0.1_k1": 400, "f0.2_k1": 200, "f0.3_k1": 133}
     for setting, delta in shifts.items():
         for j, a in enumerate(offsets):
-            _write_member(tmp_path, f"dry_{setting}_s{j + 1}", base + a + delta, cpu[setting] + j, steps[setting])
+            _write_member(
+                tmp_path,
+                f"dry_{setting}_s{j + 1}",
+                base + a + delta,
+                cpu[setting] + j,
+                steps[setting],
+            )
     return tmp_path
 
 

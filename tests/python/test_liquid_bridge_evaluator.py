@@ -1,25 +1,28 @@
 """Command-line contract and analytic limits of the standalone evaluator build/liquid-bridge."""
+
 from __future__ import annotations
 
 import math
 
 import pytest
-
 from liquid_bridge_eval import evaluator_path, lian_rupture, run_evaluator
-
 
 
 @pytest.fixture(autouse=True)
 def _evaluator_built():
-    """Fail (never skip) when the evaluator is missing: build it (make build) or set LIQUID_BRIDGE_BIN."""
-    assert evaluator_path().exists(), f"evaluator {evaluator_path()} not built (make build, or LIQUID_BRIDGE_BIN)"
+    """Fail (never skip) when the evaluator is missing: build it (make build) or set
+    LIQUID_BRIDGE_BIN."""
+    assert evaluator_path().exists(), (
+        f"evaluator {evaluator_path()} not built (make build, or LIQUID_BRIDGE_BIN)"
+    )
+
 
 KEYS = {"beta1", "beta2", "rho1", "rho2", "F_static", "F_viscous", "d_rupture"}
 
 
 def test_output_keys_and_rupture_distance():
     out = run_evaluator(1e-3, 2e-3, 1e-5, 20.0, 1e-11, 0.072)
-    assert KEYS <= set(out)
+    assert set(out) >= KEYS
     assert out["d_rupture"] == pytest.approx(lian_rupture(20.0, 1e-11), rel=1e-12)
     assert out["F_static"] > 0.0
 
@@ -28,8 +31,9 @@ def test_plane_small_volume_limit():
     """Sphere-plane: F -> 4 pi gamma r cos(theta) for V -> 0 at contact."""
     out = run_evaluator(1e-3, math.inf, 0.0, 30.0, 1e-19, 0.072)
     assert out["beta2"] == 0.0
-    assert out["F_static"] == pytest.approx(4 * math.pi * 0.072 * 1e-3 * math.cos(math.radians(30)),
-                                            rel=3e-3)
+    assert out["F_static"] == pytest.approx(
+        4 * math.pi * 0.072 * 1e-3 * math.cos(math.radians(30)), rel=3e-3
+    )
 
 
 def test_zero_beyond_rupture():
@@ -43,7 +47,7 @@ def test_zero_beyond_rupture():
 def test_viscous_term_sign_clamp_and_lubrication_limit():
     r1, r2, mu, vn = 1e-3, 2e-3, 0.1, 0.01
     r_star = r1 * r2 / (r1 + r2)
-    base = dict(r1=r1, r2=r2, theta_deg=20.0, volume=1e-10, gamma=0.072, mu=mu)
+    base = {"r1": r1, "r2": r2, "theta_deg": 20.0, "volume": 1e-10, "gamma": 0.072, "mu": mu}
     sep = run_evaluator(gap=1e-8, vn=vn, dmin=1e-9, **base)
     app = run_evaluator(gap=1e-8, vn=-vn, dmin=1e-9, **base)
     assert sep["F_viscous"] > 0.0 > app["F_viscous"]  # attractive positive when separating
@@ -56,30 +60,42 @@ def test_viscous_term_sign_clamp_and_lubrication_limit():
     for gap in (0.0, 1e-7, 5e-6):
         a = run_evaluator(gap=gap, vn=vn, dmin=dmin, **base)
         rho2 = a["rho2"]
-        paper_term = 1.5 * math.pi * mu * vn * rho2**4 / (dmin * (dmin + rho2**2 / (2 * r_star)) ** 2)
+        paper_term = (
+            1.5 * math.pi * mu * vn * rho2**4 / (dmin * (dmin + rho2**2 / (2 * r_star)) ** 2)
+        )
         assert a["F_viscous"] == pytest.approx(paper_term, rel=1e-12)
     # above d_min the unclamped gap is used: smaller force at larger gap
     b = run_evaluator(gap=2e-5, vn=vn, dmin=dmin, **base)
     assert 0.0 < b["F_viscous"] < a["F_viscous"]
 
 
-@pytest.mark.parametrize("args, name", [
-    (["--r1", "-1"], "--r1"),
-    (["--r2", "0"], "--r2"),
-    (["--gap", "-1e-6"], "--gap"),
-    (["--theta-deg", "90"], "--theta-deg"),
-    (["--theta-deg", "-5"], "--theta-deg"),
-    (["--volume", "0"], "--volume"),
-    (["--gamma", "-0.1"], "--gamma"),
-    (["--mu", "-1"], "--mu"),
-    (["--dmin", "0"], "--dmin"),
-    (["--r1", "abc"], "--r1"),
-    (["--bogus", "1"], "--bogus"),
-])
+@pytest.mark.parametrize(
+    "args, name",
+    [
+        (["--r1", "-1"], "--r1"),
+        (["--r2", "0"], "--r2"),
+        (["--gap", "-1e-6"], "--gap"),
+        (["--theta-deg", "90"], "--theta-deg"),
+        (["--theta-deg", "-5"], "--theta-deg"),
+        (["--volume", "0"], "--volume"),
+        (["--gamma", "-0.1"], "--gamma"),
+        (["--mu", "-1"], "--mu"),
+        (["--dmin", "0"], "--dmin"),
+        (["--r1", "abc"], "--r1"),
+        (["--bogus", "1"], "--bogus"),
+    ],
+)
 def test_bad_arguments_fail_naming_the_argument(args, name):
     import subprocess
-    good = {"--r1": "1e-3", "--r2": "1e-3", "--gap": "0", "--theta-deg": "0", "--volume": "1e-11",
-            "--gamma": "0.072"}
+
+    good = {
+        "--r1": "1e-3",
+        "--r2": "1e-3",
+        "--gap": "0",
+        "--theta-deg": "0",
+        "--volume": "1e-11",
+        "--gamma": "0.072",
+    }
     cmd = [str(evaluator_path())]
     for k, v in good.items():
         if k not in args:

@@ -21,6 +21,7 @@ Command line: ``python young_laplace.py --r1 1e-3 --r2 2e-3 --gap 1e-5 --theta-d
 --volume 1e-10 --gamma 0.072 --beta1 0.3 --pressure -1e4`` (initial guesses for beta1 [rad] and
 P [1/m] are needed; any toroidal estimate will do).
 """
+
 from __future__ import annotations
 
 import argparse
@@ -35,21 +36,29 @@ from scipy.optimize import root
 
 @dataclass(frozen=True)
 class YLSolution:
-    beta1: float          # filling angle on sphere 1 [rad]
-    beta2: float          # filling angle on sphere 2 [rad] (0 for a plane)
-    pressure: float       # P = dp/gamma [1/m]
-    neck_radius: float    # smallest meridian radius between the contact lines [m]
-    force: float          # bridge force [N], attractive positive
-    force_spread: float   # relative variation of F along the meridian (accuracy check)
-    residual: float       # max |residual| of the two matching conditions
+    beta1: float  # filling angle on sphere 1 [rad]
+    beta2: float  # filling angle on sphere 2 [rad] (0 for a plane)
+    pressure: float  # P = dp/gamma [1/m]
+    neck_radius: float  # smallest meridian radius between the contact lines [m]
+    force: float  # bridge force [N], attractive positive
+    force_spread: float  # relative variation of F along the meridian (accuracy check)
+    residual: float  # max |residual| of the two matching conditions
 
 
 def _cap(h: float, r: float) -> float:
     return math.pi * h * h * (3.0 * r - h) / 3.0
 
 
-def _shoot(beta1: float, pressure: float, r1: float, r2: float, gap: float, theta: float,
-           mode: str, dense: bool = False):
+def _shoot(
+    beta1: float,
+    pressure: float,
+    r1: float,
+    r2: float,
+    gap: float,
+    theta: float,
+    mode: str,
+    dense: bool = False,
+):
     """Integrate the meridian from sphere 1 and stop at sphere 2.
 
     mode "angle": stop where the tangent angle equals the contact-angle condition seen from
@@ -70,35 +79,51 @@ def _shoot(beta1: float, pressure: float, r1: float, r2: float, gap: float, thet
 
     if mode == "angle":
         if plane:
+
             def stop(_s, u):
                 return u[2] - (0.5 * math.pi - theta)
         else:
+
             def stop(_s, u):
                 return u[2] - (0.5 * math.pi - math.atan2(u[1], centre2 - u[0]) - theta)
+
         stop.direction = 0
     else:
         if plane:
+
             def stop(_s, u):
                 return u[0] - (r1 + gap)
+
             stop.direction = 1
         else:
+
             def stop(_s, u):
                 return math.hypot(u[0] - centre2, u[1]) - r2
+
             stop.direction = -1
     stop.terminal = True
 
     def pinch(_s, u):
         return u[1] - 1e-6 * r1
+
     pinch.terminal = True
 
     def turn(_s, u):  # meridian turning back on itself: no bridge
         return abs(u[2]) - math.pi
+
     turn.terminal = True
 
     s_max = 4.0 * (gap + r1 * (1.0 - math.cos(beta1)) + y0 + 1e-3 * r1) + 4.0 * r1
-    sol = solve_ivp(rhs, (0.0, s_max), [x0, y0, phi0, 0.0], method="DOP853",
-                    rtol=1e-11, atol=1e-14 * r1, events=(stop, pinch, turn),
-                    dense_output=dense)
+    sol = solve_ivp(
+        rhs,
+        (0.0, s_max),
+        [x0, y0, phi0, 0.0],
+        method="DOP853",
+        rtol=1e-11,
+        atol=1e-14 * r1,
+        events=(stop, pinch, turn),
+        dense_output=dense,
+    )
     if sol.t_events[0].size == 0:
         return None, sol
     return sol.y_events[0][0], sol
@@ -130,18 +155,33 @@ def _residuals(params, r1, r2, gap, theta, volume, mode):
     return [first, v / volume - 1.0]
 
 
-def solve(r1: float, r2: float, gap: float, theta: float, volume: float, gamma: float,
-          beta1_guess: float, pressure_guess: float) -> YLSolution:
+def solve(
+    r1: float,
+    r2: float,
+    gap: float,
+    theta: float,
+    volume: float,
+    gamma: float,
+    beta1_guess: float,
+    pressure_guess: float,
+) -> YLSolution:
     """Solve the Young-Laplace bridge; raise RuntimeError if it does not converge."""
     resid, mode, res = math.inf, "angle", None
     for mode in ("angle", "hit"):
-        res = root(_residuals, [beta1_guess, pressure_guess * r1],
-                   args=(r1, r2, gap, theta, volume, mode), method="hybr", options={"xtol": 1e-12})
+        res = root(
+            _residuals,
+            [beta1_guess, pressure_guess * r1],
+            args=(r1, r2, gap, theta, volume, mode),
+            method="hybr",
+            options={"xtol": 1e-12},
+        )
         resid = float(np.max(np.abs(res.fun)))
         if resid < 1e-9:
             break
     if resid >= 1e-9:
-        raise RuntimeError(f"Young-Laplace shooting did not converge: {res.message} (residual {resid:g})")
+        raise RuntimeError(
+            f"Young-Laplace shooting did not converge: {res.message} (residual {resid:g})"
+        )
     beta1, pressure = float(res.x[0]), float(res.x[1]) / r1
     end, sol = _shoot(beta1, pressure, r1, r2, gap, theta, mode, dense=True)
     if end is None:
@@ -153,13 +193,28 @@ def solve(r1: float, r2: float, gap: float, theta: float, volume: float, gamma: 
     force = float(force_line[0])
     spread = float((force_line.max() - force_line.min()) / max(abs(force), 1e-300))
     beta2 = _end_quantities(end, beta1, r1, r2, gap)[0]
-    return YLSolution(beta1=beta1, beta2=beta2, pressure=pressure, neck_radius=float(y.min()),
-                      force=force, force_spread=spread, residual=resid)
+    return YLSolution(
+        beta1=beta1,
+        beta2=beta2,
+        pressure=pressure,
+        neck_radius=float(y.min()),
+        force=force,
+        force_spread=spread,
+        residual=resid,
+    )
 
 
-def follow_gap(r1: float, r2: float, theta: float, volume: float, gamma: float,
-               gaps: "np.ndarray", beta1_guess: float, pressure_guess: float,
-               substeps: int = 4) -> list:
+def follow_gap(
+    r1: float,
+    r2: float,
+    theta: float,
+    volume: float,
+    gamma: float,
+    gaps: np.ndarray,
+    beta1_guess: float,
+    pressure_guess: float,
+    substeps: int = 4,
+) -> list:
     """Solve along increasing gaps by continuation (stays on the stable, thick-neck branch).
 
     ``gaps`` must be increasing and start at the gap the guesses belong to. Each interval is
@@ -191,8 +246,10 @@ def follow_gap(r1: float, r2: float, theta: float, volume: float, gamma: float,
 
 
 def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(description="Exact axisymmetric Young-Laplace liquid bridge "
-                                             "between two spheres (or sphere and plane), SI units.")
+    ap = argparse.ArgumentParser(
+        description="Exact axisymmetric Young-Laplace liquid bridge "
+        "between two spheres (or sphere and plane), SI units."
+    )
     ap.add_argument("--r1", type=float, required=True, help="radius of sphere 1 [m]")
     ap.add_argument("--r2", type=float, required=True, help="radius of sphere 2 [m] (inf = plane)")
     ap.add_argument("--gap", type=float, required=True, help="surface separation [m]")
@@ -202,7 +259,9 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--beta1", type=float, required=True, help="initial guess of beta1 [rad]")
     ap.add_argument("--pressure", type=float, required=True, help="initial guess of dp/gamma [1/m]")
     a = ap.parse_args(argv)
-    sol = solve(a.r1, a.r2, a.gap, math.radians(a.theta_deg), a.volume, a.gamma, a.beta1, a.pressure)
+    sol = solve(
+        a.r1, a.r2, a.gap, math.radians(a.theta_deg), a.volume, a.gamma, a.beta1, a.pressure
+    )
     print(json.dumps(sol.__dict__))
     return 0
 

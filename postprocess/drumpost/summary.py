@@ -1,0 +1,205 @@
+"""The report's summary: ``summary.md`` and the same content as ``summary.html``."""
+
+from __future__ import annotations
+
+import html
+import sys
+from pathlib import Path
+from typing import Dict, List
+
+import numpy as np
+
+from .outputs import check_writable
+
+__all__ = ["write_summary"]
+
+
+def _fmt(v, nd: int = 4) -> str:
+    if v is None:
+        return "-"
+    if isinstance(v, float):
+        return "-" if not np.isfinite(v) else f"{v:.{nd}g}"
+    return str(v)
+
+
+def _md_header(results: List, o) -> List[str]:
+    from . import __version__
+
+    made = (
+        f"Made by drumpost {__version__}: `drumpost {' '.join(sys.argv[1:])}`"
+        if Path(sys.argv[0]).name == "drumpost"
+        else f"Made by drumpost {__version__}."
+    )
+    tracked = (
+        f" (tracked: {o.species.tracked})"
+        if o.species.by == "radius"
+        else f" (tracked types {sorted(o.species.types)})"
+    )
+    return [
+        "# drumpost report",
+        "",
+        made,
+        "",
+        f"Runs: {', '.join(r.label for r in results)}. Segregation cells "
+        + ", ".join(f"{r.cell * 1e3:.3g} mm ({r.label})" for r in results)
+        + f"; species by {o.species.by}{tracked}; drum axis {o.geometry.axis}, inner radius "
+        + ", ".join(f"{r.radius * 1e3:g} mm ({r.label})" for r in results)
+        + ".",
+    ]
+
+
+def _md_segregation(results: List) -> List[str]:
+    md = [
+        "",
+        "## Segregation index",
+        "",
+        "| run | frames | time/rev source | S first | S last | plateau S_ss | end of fast "
+        "mixing | steady from | steady reached | S of a random mix |",
+        "|---|---|---|---|---|---|---|---|---|---|",
+    ]
+    for r in results:
+        S = r.series.array("S")
+        st = r.stages
+        unit = {"revolutions": " rev", "time (s)": " s", "step": " steps"}[r.series.x()[1]]
+        md.append(
+            f"| {r.label} | {S.size} | {r.time_source} | {_fmt(float(S[0]))} | "
+            f"{_fmt(float(S[-1]))} | {_fmt(st.S_steady if st else None)} | "
+            f"{_fmt(st.x_fast_end if st else None)}{unit if st else ''} | "
+            f"{_fmt(st.x_steady_start if st else None)}{unit if st else ''} | "
+            f"{'yes' if st and st.steady_reached else 'no'} | "
+            + (f"{r.random_floor[0]:.4f} +/- {r.random_floor[1]:.4f}" if r.random_floor else "-")
+            + " |"
+        )
+    return md + [
+        "",
+        "(S of a random mix: the species of the final frame's particles randomly permuted "
+        "over the same positions, 20 samples -- the floor S approaches for perfect mixing "
+        "with these cells.)",
+    ]
+
+
+def _md_pattern(pats: List[Dict]) -> List[str]:
+    if not pats:
+        return []
+    md = [
+        "",
+        "## Final pattern",
+        "",
+        "| run | pattern | petals | dominant mode amplitude | noise | core contrast |",
+        "|---|---|---|---|---|---|",
+    ]
+    for p in pats:
+        md.append(
+            f"| {p['label']} | {p['pattern']} | {p['n_petals']} | "
+            f"{_fmt(p['dominant_amplitude'], 3)} | {_fmt(p['noise_amplitude'], 3)} | "
+            f"{_fmt(p['core_contrast'], 3)} |"
+        )
+    return md
+
+
+def _md_forces(fstats: List[Dict]) -> List[str]:
+    if not fstats:
+        return []
+    md = [
+        "",
+        "## Force networks (last pair frame)",
+        "",
+        "| run | step | contacts | Z | LL / SS / LS | <f_contact> (N) | bridges | "
+        "bridges per particle |",
+        "|---|---|---|---|---|---|---|---|",
+    ]
+    for s in fstats:
+        shares = " / ".join(_fmt(s.get(k), 3) for k in ("share_LL", "share_SS", "share_LS"))
+        bpp = _fmt(s.get("bridges_per_particle"), 3)
+        if not s.get("bridges_complete"):
+            bpp += " (non-touching only)"
+        if "mean_bridge_count" in s:
+            bpp += f"; column {s['bridge_count_column']}: {_fmt(s['mean_bridge_count'], 3)}"
+        md.append(
+            f"| {s['label']} | {s['step']} | {s['n_contacts']} | "
+            f"{_fmt(s['coordination_number'], 3)} | {shares} | "
+            f"{_fmt(s['mean_contact_force'], 3)} | {s['n_bridges']} | {bpp} |"
+        )
+    return md
+
+
+def _md_checks(checks) -> List[str]:
+    md = [
+        "",
+        "## The paper's qualitative findings",
+        "",
+        "| check | run | result | value | criterion |",
+        "|---|---|---|---|---|",
+    ]
+    for c in checks:
+        d = c.as_dict()
+        md.append(
+            f"| {d['check']} | {d['run']} | {d['result']} | {d['value']} | {d['criterion']} |"
+        )
+    return md
+
+
+def write_summary(out: Path, results: List, figs, checks, fstats, pats, o, force: bool) -> Path:
+    """Write summary.md and summary.html; print the "Not produced" list to stderr."""
+    md = _md_header(results, o) + _md_segregation(results) + _md_pattern(pats)
+    md += _md_forces(fstats) + _md_checks(checks)
+    problems = [(r.label, p) for r in results for p in r.problems]
+    if problems:
+        md += ["", "## Not produced", ""] + [f"- {lab}: {p}" for lab, p in problems]
+    md += ["", "## Figures", ""]
+    allfigs = figs + [f for r in results for f in r.figures]
+    for cap, name in allfigs:
+        md += [f"### {cap}", "", f"![{cap}]({name})", ""]
+    md_path = check_writable(out / "summary.md", force)
+    md_path.write_text("\n".join(md) + "\n")
+    _write_html(out, md, allfigs, force)
+    for lab, p in problems:
+        print(f"drumpost report: {lab}: {p}", file=sys.stderr)
+    return md_path
+
+
+def _write_html(out: Path, md: List[str], figs, force: bool) -> None:
+    body: List[str] = []
+    in_table = False
+    for line in md:
+        if line.startswith("|"):
+            cells = [html.escape(c.strip()) for c in line.strip("|").split("|")]
+            if set("".join(cells)) <= {"-"}:
+                continue
+            if not in_table:
+                body.append("<table>")
+                in_table = True
+                body.append("<tr>" + "".join(f"<th>{c}</th>" for c in cells) + "</tr>")
+            else:
+                body.append("<tr>" + "".join(f"<td>{c}</td>" for c in cells) + "</tr>")
+            continue
+        if in_table:
+            body.append("</table>")
+            in_table = False
+        if line.startswith("!["):
+            cap, name = line[2:].split("](")
+            body.append(
+                f'<figure><img src="{html.escape(name[:-1])}" alt="{html.escape(cap)}"></figure>'
+            )
+        elif line.startswith("### "):
+            body.append(f"<h3>{html.escape(line[4:])}</h3>")
+        elif line.startswith("## "):
+            body.append(f"<h2>{html.escape(line[3:])}</h2>")
+        elif line.startswith("# "):
+            body.append(f"<h1>{html.escape(line[2:])}</h1>")
+        elif line.startswith("- "):
+            body.append(f"<p>&bull; {html.escape(line[2:])}</p>")
+        elif line:
+            body.append(f"<p>{html.escape(line)}</p>")
+    if in_table:
+        body.append("</table>")
+    style = (
+        "body{font-family:sans-serif;max-width:1000px;margin:auto;padding:1em}"
+        "table{border-collapse:collapse}td,th{border:1px solid #ccc;padding:3px 8px}"
+        "img{max-width:100%}"
+    )
+    page = (
+        f"<!DOCTYPE html><html><head><meta charset='utf-8'><title>drumpost report</title>"
+        f"<style>{style}</style></head><body>\n" + "\n".join(body) + "\n</body></html>\n"
+    )
+    check_writable(out / "summary.html", force).write_text(page)

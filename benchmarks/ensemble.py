@@ -29,7 +29,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from ensemblekit import plots, report                                            # noqa: E402
 from ensemblekit.config import DEFAULT_CONFIG, REPO, ConfigError, Study, load_study  # noqa: E402
-from ensemblekit.member import command, read_result, sha256                      # noqa: E402
+from ensemblekit.member import command, read_result, sha256, summary                     # noqa: E402
 from ensemblekit.runner import (Log, Paths, StudyError, acquire_lock, resolve_frozen,  # noqa: E402
                                 run_study)
 
@@ -107,11 +107,7 @@ def cmd_status(a) -> int:
             print(f"{m.name:24s} pending")
             continue
         n_done += 1
-        if r["status"] == "complete":
-            print(f"{m.name:24s} complete  CPU {r['cpu_s']:7.0f} s  wall {r['wall_s']:7.0f} s  "
-                  f"steps {r['rotation_steps']}  S_steady {r['S_steady']:.4f}  commit {r['commit']}")
-        else:
-            print(f"{m.name:24s} failed    {r.get('error', '')}")
+        print(f"{m.name:24s} {summary(r)}")
     print(f"{n_done}/{len(study.members(a.case))} finished")
     return 0
 

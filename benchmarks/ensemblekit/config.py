@@ -14,6 +14,9 @@ KN_SEED = 1000.0          # cases/drum_common.in: kn_seed default [N/m] (k_n = k
 RESTITUTION = 0.95        # cases/drum_common.in: restitution default (enters t_c / t_crit)
 
 
+KEYS = {"preset", "D", "revolutions", "cases", "settings", "seeds", "cell", "frozen"}
+
+
 class ConfigError(ValueError):
     """A study definition is missing a key or has a value outside what is allowed."""
 
@@ -57,7 +60,6 @@ class Study:
     cases: tuple[str, ...]
     settings: tuple[Setting, ...]
     seed_pairs: tuple[tuple[int, int], ...]
-    steady_from: float
     cell: float | None                 # None = drumpost's auto rule
     frozen: dict[str, str]
 
@@ -120,6 +122,9 @@ def load_study(name: str, path: Path = DEFAULT_CONFIG) -> Study:
     if name not in studies:
         raise ConfigError(f"study '{name}' is not defined in {path} (defined: {', '.join(studies) or 'none'})")
     t, where = studies[name], f"{path}: studies.{name}"
+    unknown = sorted(set(t) - KEYS)
+    if unknown:
+        raise ConfigError(f"{where}: unknown key(s) {', '.join(unknown)} (allowed: {', '.join(sorted(KEYS))})")
     cases = tuple(_need(t, "cases", where))
     bad = [c for c in cases if c not in CASES]
     if bad or not cases:
@@ -131,6 +136,5 @@ def load_study(name: str, path: Path = DEFAULT_CONFIG) -> Study:
                  revolutions=_positive(_need(t, "revolutions", where), "revolutions", where),
                  cases=cases, settings=_settings(_need(t, "settings", where), where),
                  seed_pairs=_seed_pairs(_need(doc, "seed_pairs", str(path)), int(_need(t, "seeds", where)), where),
-                 steady_from=float(t.get("steady_from", 0.5 * float(t["revolutions"]))),
                  cell=None if cell == "auto" else _positive(cell, "cell", where),
                  frozen={c: str(frozen.get(c, "")) for c in cases})

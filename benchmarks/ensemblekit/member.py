@@ -74,6 +74,14 @@ def read_result(resdir: Path) -> dict | None:
     return res
 
 
+def summary(res: dict) -> str:
+    """One line about a finished member (status lists and the runner's log)."""
+    if res["status"] != "complete":
+        return f"FAILED ({res.get('error', '')})"
+    return (f"complete: {res['wall_s'] / 60:.1f} min wall, {res['cpu_s'] / 60:.1f} min CPU, "
+            f"{res['rotation_steps']} rotation steps, S last {res['S_last']:.4f}, commit {res['commit']}")
+
+
 def command(member: Member, study: Study, frozen: Frozen, rundir: Path, nice: int) -> list[str]:
     s = member.setting
     cmd = [] if nice == 0 else ["nice", "-n", str(nice)]
@@ -214,10 +222,3 @@ def write_segregation_csv(rundir: Path, path: Path, cell: float | None) -> dict:
     with open(path) as fh:
         rows = list(csv.DictReader(fh))
     return {"frames": len(rows), "S_first": float(rows[0]["S"]), "S_last": float(rows[-1]["S"])}
-
-
-def steady_S(S_csv: Path, start_rev: float) -> float:
-    with open(S_csv) as fh:
-        rows = [(float(r["revolutions"]), float(r["S"])) for r in csv.DictReader(fh)]
-    vals = [s for rev, s in rows if rev >= start_rev - 1e-9]
-    return float(np.mean(vals)) if vals else math.nan

@@ -15,12 +15,34 @@ def _style(s: SettingSummary) -> tuple[str, str]:
     return _MARKER.get(s.setting.kn_factor, "D"), _COLOUR.get(s.setting.fraction, "C7")
 
 
+def _z_panel(ax, sums: list[SettingSummary], ref) -> None:
+    """z_rms (error of S(t) in reference SEs) against CPU time, with the rule's line."""
+    for s in sums:
+        if s is ref or not np.isfinite(s.row["z_rms"]):
+            continue
+        mk, c = _style(s)
+        ax.plot(s.row["cpu_s_mean"] / 60.0, s.row["z_rms"], mk, color=c, ms=8)
+    ax.axhline(1.0, color="k", lw=1.0)
+    ax.axhline(np.sqrt(2.0), color="grey", lw=1.0, ls="--")
+    ax.text(0.02, 1.0, " rule: z_rms <= 1", transform=ax.get_yaxis_transform(), va="bottom", fontsize=7)
+    ax.text(0.02, np.sqrt(2.0), " sqrt 2: two ensembles of one setting (mean)", transform=ax.get_yaxis_transform(),
+            va="bottom", fontsize=7, color="dimgrey")
+    if ref is not None:
+        ax.axvline(ref.row["cpu_s_mean"] / 60.0, color="C0", lw=0.8, ls=":")
+    ax.set_xscale("log")
+    ax.set_ylim(bottom=0.0)
+    ax.set_xlabel("CPU time per member [min]")
+    ax.set_ylabel("z_rms = RMS over t of |mean S - mean S_ref| / SE_ref")
+    ax.set_title("error of S(t) in reference standard errors\n(dotted: the reference's CPU time)", fontsize=8)
+    ax.grid(True, which="both", alpha=0.3)
+
+
 def figure(sums: list[SettingSummary], path: Path, title: str) -> None:
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     ref = next((s for s in sums if s.row["within_1se"] == "reference"), None)
-    fig, (ax, ax2) = plt.subplots(1, 2, figsize=(12, 4.8))
+    fig, (ax, axz, ax2) = plt.subplots(1, 3, figsize=(17, 5.0), gridspec_kw={"width_ratios": [1.2, 0.8, 1.1]})
     for s in sums:
         r = s.row
         mk, c = _style(s)
@@ -43,6 +65,8 @@ def figure(sums: list[SettingSummary], path: Path, title: str) -> None:
     ax.set_title("error against cost; colour = dt / t_crit (0.1 blue, 0.2 orange, 0.3 red),\n"
                  "marker = k_n factor (1 circle, 1/2 square, 1/4 triangle)", fontsize=8)
     ax.grid(True, which="both", alpha=0.3)
+    ax.margins(x=0.25)
+    _z_panel(axz, sums, ref)
     for s in sums:
         mk, c = _style(s)
         g, m, se = s.stats.series.x, s.stats.series.mean, s.stats.series.se

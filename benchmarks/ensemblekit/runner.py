@@ -14,7 +14,7 @@ from typing import Callable
 
 from .config import REPO, Member, Study
 from .member import (RESULT_FILES, Frozen, command, overlaps, parse_run_log, read_result,
-                     rotation_progress, run_liggghts, sha256, steady_S, write_segregation_csv,
+                     rotation_progress, run_liggghts, sha256, summary, write_segregation_csv,
                      write_thermo_csv)
 
 
@@ -108,8 +108,7 @@ def _collect(m: Member, study: Study, frozen: Frozen, rundir: Path, resdir: Path
            "phi_reached": info.get("phi_reached"), "fill_reached": info.get("fill_reached"),
            "atoms": info.get("atoms"), "rotation_steps": info.get("rotation_steps"),
            "rotation_wall_s": info.get("rotation_wall_s"), "loop_wall_s": info["loop_wall_s"],
-           "wall_s": wall, "cpu_s": cpu, "S_steady": steady_S(resdir / "S.csv", study.steady_from),
-           "steady_from_rev": study.steady_from, **seg, **th,
+           "wall_s": wall, "cpu_s": cpu, **seg, **th,
            "overlap_mean_rel": ov_mean, "overlap_max_rel": ov_max,
            "commit": frozen.commit, "binary": str(frozen.binary), "binary_sha256": frozen.binary_sha256,
            "casedir": str(frozen.casedir), "command": cmd, "host": os.uname().nodename,
@@ -178,11 +177,7 @@ def run_study(study: Study, members: list[Member], frozen_of: Callable[[str], Fr
         rate = ran / ((time.monotonic() - t0) / 3600.0)
         left = len(pending) - ran
         eta = f"{left / rate:.1f} h" if left else "0"
-        if res["status"] == "complete":
-            log(f"{m.name}: done in {res['wall_s'] / 60:.1f} min wall, {res['cpu_s'] / 60:.1f} min CPU, "
-                f"{res['rotation_steps']} rotation steps, S_steady {res['S_steady']:.4f}")
-        else:
-            log(f"{m.name}: FAILED ({res['error']})")
+        log(f"{m.name}: {summary(res)}")
         log(f"progress: {done0 + ran}/{len(members)} members finished, {rate:.2f} members/h, ETA {eta}")
         after_member()
     return ran

@@ -38,7 +38,6 @@ def _study() -> Study:
         cases=("dry",),
         settings=(Setting(0.1, 1.0), Setting(0.2, 1.0), Setting(0.3, 1.0)),
         seed_pairs=((10007, 10009), (10037, 10039), (10061, 10067)),
-        steady_from=1.0,
         cell=None,
         frozen={"dry": ""},
     )

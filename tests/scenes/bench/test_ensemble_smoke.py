@@ -29,7 +29,6 @@ revolutions = {REVS}
 cases = ["dry"]
 settings = [[0.1, 1.0], [0.3, 1.0]]
 seeds = 1
-steady_from = 0.0
 cell = "auto"
 """
 

@@ -21,6 +21,7 @@ from __future__ import annotations
 import argparse
 import os
 import shutil
+import signal
 import subprocess
 import sys
 from pathlib import Path
@@ -82,6 +83,13 @@ def cmd_run(a) -> int:
         return cache[case]
 
     figures = None if a.figures == "none" else Path(a.figures)
+
+    def stop(signum, frame):
+        raise StudyError(f"runner stopped by signal {signum} (the running member ends with it and "
+                         "starts again on resume: rerun the same command)")
+
+    signal.signal(signal.SIGTERM, stop)
+    signal.signal(signal.SIGINT, stop)
     try:
         if a.max_members:
             pending = [m for m in members if read_result(paths.resdir(m)) is None]

@@ -113,36 +113,38 @@ def run_liggghts(cmd: list[str], cwd: Path, screen: Path,
         proc = subprocess.Popen(cmd, cwd=cwd, stdout=out, stderr=subprocess.STDOUT,
                                 preexec_fn=_die_with_parent)
     next_tick = t0 + every_s
-    while True:
-        pid, status, ru = os.wait4(proc.pid, os.WNOHANG)
-        if pid == proc.pid:
-            break
-        if time.monotonic() >= next_tick:
-            tick(time.monotonic() - t0)
-            next_tick += every_s
-        time.sleep(1.0)
+    try:
+        while True:
+            pid, status, ru = os.wait4(proc.pid, os.WNOHANG)
+            if pid == proc.pid:
+                break
+            if time.monotonic() >= next_tick:
+                tick(time.monotonic() - t0)
+                next_tick += every_s
+            time.sleep(1.0)
+    except BaseException:
+        proc.terminate()       # the runner stops: so does its LIGGGHTS process
+        os.waitpid(proc.pid, 0)
+        raise
     proc.returncode = os.waitstatus_to_exitcode(status)
     return proc.returncode, time.monotonic() - t0, ru.ru_utime + ru.ru_stime
 
 
-def rotation_progress(log: Path) -> float | None:
-    """Revolutions reached by the rotation phase (v_revs of the last thermo line after the
-    outputs.in print line that starts it), None while filling and settling."""
+_NROT = re.compile(r"^drum: period T = \S+ s \(Froude \S+\), (\S+) revolutions = (\d+) steps", re.M)
+_DUMP_STEP = re.compile(r"particles_(\d+)\.dump$")
+
+
+def rotation_progress(rundir: Path, screen: Path) -> float | None:
+    """Revolutions reached by the rotation phase, from the last particle dump (the thermo log is
+    block-buffered); None while filling and settling (no dump yet)."""
+    steps = [int(m.group(1)) for p in rundir.glob("particles_*.dump") if (m := _DUMP_STEP.search(p.name))]
     try:
-        text = log.read_text(errors="replace")
+        m = _NROT.search(screen.read_text(errors="replace"))
     except OSError:
+        m = None
+    if not steps or m is None:
         return None
-    k = text.rfind("drum: outputs every")
-    if k < 0:
-        return None
-    for line in reversed(text[k:].splitlines()):
-        parts = line.split()
-        if len(parts) >= 3:
-            try:
-                return float(parts[2]) if float(parts[0]) >= 0 else None
-            except ValueError:
-                continue
-    return 0.0
+    return max(steps) / int(m.group(2)) * float(m.group(1))
 
 
 def parse_run_log(text: str) -> dict:

@@ -137,13 +137,17 @@ def run_member(m: Member, study: Study, frozen: Frozen, paths: Paths, nice: int,
         shutil.rmtree(resdir)
     cmd = command(m, study, frozen, rundir, nice)
 
-    def tick(elapsed: float) -> None:
-        rev = rotation_progress(rundir / "log.liggghts")
-        phase = "filling/settling" if rev is None else f"rotation {rev:.3f}/{study.revolutions:g} rev"
-        log(f"{m.name}: {phase}, {elapsed / 60:.1f} min")
-
-    rc, wall, cpu = run_liggghts(cmd, paths.runs, paths.runs / f"{m.name}.screen.txt", tick, tick_s)
     screen = paths.runs / f"{m.name}.screen.txt"
+
+    def tick(elapsed: float) -> None:
+        rev = rotation_progress(rundir, screen)
+        if rev is None:
+            log(f"{m.name}: filling/settling, {elapsed / 60:.1f} min")
+            return
+        left = "" if rev <= 0 else f", member ETA {elapsed * (study.revolutions / rev - 1.0) / 60:.0f} min"
+        log(f"{m.name}: rotation {rev:.3f}/{study.revolutions:g} rev (last dump), {elapsed / 60:.1f} min{left}")
+
+    rc, wall, cpu = run_liggghts(cmd, paths.runs, screen, tick, tick_s)
     if rc < 0:
         raise StudyError(f"{m.name}: LIGGGHTS killed by signal {-rc}; the runner stops (rerun to resume)")
     if rc != 0:

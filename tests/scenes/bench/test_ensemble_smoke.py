@@ -1,6 +1,7 @@
 """Smoke test of benchmarks/ensemble.py: a 2-member study of the `test` preset drum
 (0.002 revolution) runs, writes complete member results with the requested time step, does
-not rerun finished members and reruns a member whose result was never completed.
+not rerun finished members, and a member whose runner is stopped ends with it and restarts
+cleanly on resume.
 
 The time step is checked against the closed form written here from docs/stability.md
 (t_crit = 2/omega0 (sqrt(1+zeta^2) - zeta) of the small-small normal spring-dashpot, e = 0.95,
@@ -10,8 +11,11 @@ from __future__ import annotations
 import json
 import math
 import os
+import shutil
+import signal
 import subprocess
 import sys
+import time
 from pathlib import Path
 
 import pytest
@@ -39,11 +43,14 @@ def t_crit_small_pair(kn: float) -> float:
     return 2.0 / math.sqrt(kn / m) * (math.sqrt(1.0 + zeta ** 2) - zeta)
 
 
-def _run(tmp: Path, *extra: str) -> subprocess.CompletedProcess:
-    cmd = [sys.executable, str(TOOL), "--config", str(tmp / "studies.toml"), "--runs", str(tmp / "runs"),
+def _command(tmp: Path, *extra: str) -> list[str]:
+    return [sys.executable, str(TOOL), "--config", str(tmp / "studies.toml"), "--runs", str(tmp / "runs"),
            "--results", str(tmp / "results"), "run", "smoke", "--binary", str(BINARY),
            "--casedir", str(REPO / "cases"), "--figures", str(tmp / "fig"), "--nice", "0", *extra]
-    proc = subprocess.run(cmd, capture_output=True, text=True, timeout=300)
+
+
+def _run(tmp: Path, *extra: str) -> subprocess.CompletedProcess:
+    proc = subprocess.run(_command(tmp, *extra), capture_output=True, text=True, timeout=300)
     assert proc.returncode == 0, proc.stdout[-3000:] + proc.stderr[-3000:]
     return proc
 
@@ -84,14 +91,36 @@ def test_aggregates_list_every_setting_with_the_reference_first(study: Path) -> 
     assert (study / "fig" / "ensemble_smoke_dry.png").stat().st_size > 10_000
 
 
-def test_finished_members_are_not_rerun_and_an_unfinished_one_is(study: Path) -> None:
+def _processes_writing_into(folder: Path) -> list[int]:
+    pids = []
+    for proc in Path("/proc").iterdir():
+        try:
+            if proc.name.isdigit() and str(folder) in (proc / "cmdline").read_bytes().decode(errors="replace"):
+                pids.append(int(proc.name))
+        except OSError:
+            continue
+    return pids
+
+
+def test_a_stopped_runner_takes_its_member_along_and_the_member_restarts_cleanly(study: Path) -> None:
     keep = study / "results" / "smoke" / "dry_f0.1_k1_s1" / "member.json"
     before = keep.stat().st_mtime_ns
-    # an attempt killed before its result was complete: run folder left, member.json missing
-    (study / "results" / "smoke" / "dry_f0.3_k1_s1" / "member.json").unlink()
+    shutil.rmtree(study / "results" / "smoke" / "dry_f0.3_k1_s1")
+    rundir = study / "runs" / "smoke" / "dry_f0.3_k1_s1"
+    log = study / "runs" / "smoke" / "ensemble.log"
+    proc = subprocess.Popen(_command(study), stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    removing = "dry_f0.3_k1_s1: removing the run folder of an unfinished attempt"
+    deadline = time.monotonic() + 120
+    while time.monotonic() < deadline and not (
+            log.read_text().count(removing) == 1 and (rundir / "log.liggghts").exists()):
+        time.sleep(0.2)
+    proc.send_signal(signal.SIGTERM)
+    assert proc.wait(timeout=60) == 1
+    assert "runner stopped by signal 15" in log.read_text()
+    assert _processes_writing_into(rundir) == []
     out = _run(study).stdout
     assert "1 finished, 1 to run" in out
-    assert "dry_f0.3_k1_s1: removing the run folder of an unfinished attempt" in out
+    assert removing in out
     assert keep.stat().st_mtime_ns == before
     assert _member(study, "dry_f0.3_k1_s1")["status"] == "complete"
     assert "0 to run" in _run(study).stdout

@@ -1,5 +1,5 @@
 // Pendular liquid bridge between two spheres (or a sphere and a plane):
-// toroidal (circular-arc meridian) geometry and the bridge force of the paper's Eq. (4)
+// toroidal (circular-arc meridian) geometry and the bridge force of Eq. (4) of Gao et al. (2011)
 //
 //   F = pi*gamma*rho2*(rho1 + rho2)/rho1
 //     + (3/2)*pi*mu*v_n*rho2^4 / ( d*[d + rho2^2*(r1 + r2)/(2*r1*r2)]^2 )
@@ -60,7 +60,7 @@ struct BridgeParams {
     double sin_t;     // sin(theta)
     double gamma;     // surface tension [N/m]
     double mu;        // liquid viscosity [Pa s]; 0 switches the viscous term off
-    double d_min;     // viscous clamp distance [m] (the paper: 10 um)
+    double d_min;     // viscous clamp distance [m] (Gao et al. 2011: 10 um)
 };
 
 inline BridgeParams make_params(double r1, double k2, double theta, double gamma, double mu, double d_min)
@@ -241,23 +241,103 @@ inline double static_force(const BridgeParams& p, const ArcGeometry& g)
     return f;
 }
 
-// Viscous term of the paper's Eq. (4), attractive positive [N] (v_n > 0 separating gives a force
-// resisting separation, v_n < 0 approaching gives repulsion):
-//   F_v = (3/2) pi mu v_n rho2^4 / ( d_c [d_c + rho2^2 (r1 + r2)/(2 r1 r2)]^2 ),
-//   d_c = max(d, d_min). For rho2^2 >> d R* it tends to 6 pi mu R*^2 v_n / d_c,
-//   R* = r1 r2/(r1 + r2) (Reynolds lubrication).
+// ---- Viscous term of Eq. (4) and its time integration ------------------------------------
+//
+// The viscous term is a dashpot on the relative normal velocity v_n [m/s] (v_n > 0: separating;
+// force attractive positive, so it resists separation and approach alike):
+//   F_v = c v_n,  c = (3/2) pi mu rho2^4 / ( d_c [d_c + rho2^2/(2 R*)]^2 )                [kg/s]
+//                   = (6 pi mu R*^2 / d_c) (1 - d_c/h)^2,   h = d_c + rho2^2/(2 R*),
+// d_c = max(d, d_min), R* = r1 r2/(r1 + r2) (plane: r1), mu [Pa s], rho2 the gorge radius [m]
+// (Gao et al. 2011, Eq. 4; (1 - d_c/h)^2 is the finite-neck factor of the Reynolds lubrication
+// force, the family of Pitois et al. 2000). Its supremum over neck radii, reached for a wide neck
+// at d <= d_min, is the lubrication dashpot c_lub = 6 pi mu R*^2 / d_min (lubrication_dashpot()).
+//
+// Time integration. In the pair's relative coordinate the viscous term is m* dv_n/dt = -c v_n,
+// m* = mi mj/(mi + mj) the pair's effective mass (a wall: m* = the particle's mass). LIGGGHTS'
+// velocity Verlet evaluates the force of a step with the half-step velocity u_k = v_{k-1/2} and
+// then advances  u_{k+1} = u_k - (dt/m*) F_v,  x_{k+1} = x_k + dt u_{k+1}.
+//  * Explicit (F_v = c u_k):  u_{k+1} = (1 - b) u_k,  b = c dt/m* (dashpot_number()): monotone
+//    for b <= 1, sign-flipping for 1 < b < 2, divergent for b > 2.
+//  * Backward Euler in u (the force taken with the velocity the step ends with, F_v = c u_{k+1}):
+//        F_v = c u_k / (1 + b),      u_{k+1} = u_k / (1 + b).
+//    For every b > 0 the relative velocity decays monotonically and never changes sign; the
+//    work of the step, -c u_{k+1} (x_{k+1} - x_k) = -c dt u_{k+1}^2, is never positive. And
+//    F_v dt = c (x_{k+1} - x_k) exactly: the impulse of a step is the dashpot's impulse over the
+//    step's displacement, so the Reynolds relation m* dv = -c dd (whose integral is
+//    v(d) = v0 - (6 pi mu R*^2/m*) ln(d0/d) above d_min and linear in d below) holds at any b up
+//    to the one-point quadrature of c(d) over a step; with c constant (d < d_min) the distance
+//    travelled until rest, sum_k dt u_0 (1 + b)^-k = m* u_0/c, is exact. For b -> 0 it is
+//    Eq. (4): F_v = c v_n (1 - b + O(b^2)).
+//    The alternative, the exact decay over a step, F_v = (m*/dt)(1 - exp(-b)) u_k, gets the
+//    velocity right in time for constant c but not the distance (x advances with one velocity
+//    per step): rest after dt u_0/(e^b - 1) instead of m* u_0/c (at b = 10: 4.5e-4 of it, the
+//    particle sticks), and it costs an exp per bridge. Backward Euler costs nothing extra: with
+//    c = K/D (K = 1.5 pi mu rho2^4, D = d_c (d_c + rho2^2/(2R*))^2) the force is K v/(D + K g),
+//    the one division the explicit force has.
+//  * Many bridges. A particle held by n bridges is damped by all of them; the pair factor alone
+//    caps each bridge's explicit gain at b/(1 + b) < 1, and the velocity pattern that alternates
+//    between neighbours of a network with n bridges per particle is multiplied by
+//    1 - n b/(1 + b) per step: it flips and grows for n >= 3 at large b. The bed's viscous update
+//    u' = (I - dt M^-1 C') u (C' the network's dashpot matrix of the effective coefficients c'_e)
+//    satisfies u.C'u <= sum_i m_i u_i^2 sum_{e at i} c'_e/m*_e (Cauchy-Schwarz with the weights
+//    m_i/m*_e = 1 + m_i/m_j), so its largest rate is at most max_i sum_{e at i} c'_e/m*_e. With
+//        F_v = c v_n / (1 + n c dt/m*),   n = max(n_i, n_j, 1)   (g = n dt/m* below)
+//    and n_i the number of bridges of particle i, c'_e dt/m*_e < 1/n_e <= 1/n_i and that rate
+//    times dt is below 1: every mode decays monotonically, at any dt. This is the exact backward
+//    Euler step of a particle held by n equal bridges to immobile bodies, the pair's for n = 1,
+//    and Eq. (4) for n c dt/m* -> 0 (relative force error n b).
+//  Assumptions: c and n are frozen over a step (c from the gap and neck at its start); the
+//  pair's other forces (contact spring-dashpot, static capillary force, other contacts) stay
+//  explicit: they enter the step's velocity undamped and the dashpot acts on them from the next
+//  step. With a spring k and dashpot c_n in parallel the pair map is the explicit one with
+//  damping b_n + b', b' = b/(1 + n b) < 1, a^2 = k dt^2/m*, b_n = c_n dt/m*: stable iff
+//  a^2 + 2 (b_n + b') < 4, i.e. for any b when a^2 + 2 b_n <= 2 (dt below 0.70 of the spring's
+//  critical step; kernels/critical_timestep.h; the time-step check allows 0.2).
+
 // (r1 + r2) / (2 r1 r2) = (1/r1 + k2) / 2 [1/m] of the viscous force (k2 = 1/r2, 0 = plane).
 inline double half_inverse_reduced_radius(double r1, double k2) { return 0.5 * (1.0 / r1 + k2); }
 
-// The same with the geometry factor inv2R = half_inverse_reduced_radius(r1, k2) given (the
-// adapter keeps it per type pair), mu [Pa s], d_min [m].
-inline double viscous_force(double mu, double d_min, double inv2R, double rho2, double d, double v_n)
+// Lubrication dashpot c_lub = 6 pi mu R*^2 / d_c [kg/s] (mu [Pa s], R* [m], d_c [m]): the
+// supremum of the Eq. (4) coefficient at the clamp d_c = d_min. 0 for mu <= 0 or d_c <= 0.
+inline double lubrication_dashpot(double mu, double Rstar, double d_c)
+{
+    if (!(mu > 0.0) || !(d_c > 0.0)) return 0.0;
+    return 6.0 * kPi * mu * Rstar * Rstar / d_c;
+}
+
+// Dashpot number b = c dt / m* [-] of a dashpot c [kg/s] on the effective mass m* [kg] over a
+// step dt [s]: the explicit scheme needs b < 2 (b <= 1 without sign flips); the implicit force
+// reproduces Eq. (4) to a relative n b.
+inline double dashpot_number(double c, double dt, double meff)
+{
+    return meff > 0.0 ? c * dt / meff : 0.0;
+}
+
+// Viscous force of Eq. (4), attractive positive [N], integrated implicitly (above):
+//   F_v = c v_n / (1 + c g),  g = n dt / m* [s/kg] (0: the explicit Eq. (4) force c v_n).
+// inv2R = half_inverse_reduced_radius(r1, k2) [1/m] (the adapter keeps it per type pair),
+// mu [Pa s], d_min [m], rho2 [m], d [m], v_n [m/s]. One division.
+inline double viscous_force_implicit(double mu, double d_min, double inv2R, double rho2, double d,
+                                     double v_n, double g)
 {
     if (mu == 0.0 || !(rho2 > 0.0)) return 0.0;
     const double dc = d > d_min ? d : d_min;
     const double r2sq = rho2 * rho2;
     const double den = dc + r2sq * inv2R;
-    return 1.5 * kPi * mu * v_n * r2sq * r2sq / (dc * den * den);
+    const double K = 1.5 * kPi * mu * r2sq * r2sq;   // c = K / (dc den^2)
+    return K * v_n / (dc * den * den + K * g);
+}
+
+// Coefficient c of Eq. (4) [kg/s] (F_v = c v_n, explicit).
+inline double viscous_coefficient(double mu, double d_min, double inv2R, double rho2, double d)
+{
+    return viscous_force_implicit(mu, d_min, inv2R, rho2, d, 1.0, 0.0);
+}
+
+// Explicit Eq. (4) viscous force c v_n [N] (for evaluation and as the reference of the tests).
+inline double viscous_force(double mu, double d_min, double inv2R, double rho2, double d, double v_n)
+{
+    return viscous_force_implicit(mu, d_min, inv2R, rho2, d, v_n, 0.0);
 }
 
 inline double viscous_force(const BridgeParams& p, double rho2, double d, double v_n)
@@ -265,12 +345,25 @@ inline double viscous_force(const BridgeParams& p, double rho2, double d, double
     return viscous_force(p.mu, p.d_min, half_inverse_reduced_radius(p.r1, p.k2), rho2, d, v_n);
 }
 
+inline double viscous_force_implicit(const BridgeParams& p, double rho2, double d, double v_n, double g)
+{
+    return viscous_force_implicit(p.mu, p.d_min, half_inverse_reduced_radius(p.r1, p.k2), rho2, d, v_n, g);
+}
+
+// g = n dt / m* [s/kg] of the implicit force for a bridge whose particles hold n_i and n_j
+// bridges (n = max(n_i, n_j, 1); a wall side counts 0), step dt [s], 1/m* [1/kg].
+inline double implicit_compliance(double n_i, double n_j, double dt, double inv_meff)
+{
+    double n = n_i > n_j ? n_i : n_j;
+    if (n < 1.0) n = 1.0;
+    return n * dt * inv_meff;
+}
+
 // Dashpot coefficient of the viscous term at d <= d_min for a large neck:
-// c = 6 pi mu R*^2 / d_min [kg/s]; an explicit step needs roughly c dt / m* < 2.
+// c = 6 pi mu R*^2 / d_min [kg/s] (lubrication_dashpot with R* = r1/(1 + r1 k2)).
 inline double viscous_dashpot_limit(double r1, double k2, double mu, double d_min)
 {
-    const double Rstar = r1 / (1.0 + r1 * k2);
-    return 6.0 * kPi * mu * Rstar * Rstar / d_min;
+    return lubrication_dashpot(mu, r1 / (1.0 + r1 * k2), d_min);
 }
 
 // Warm-start state kept per bridge (contact history in LIGGGHTS).

@@ -312,15 +312,9 @@ def main() -> None:
     seed_fraction = 2e-4 / Rung("paper", 80.0, 1.0).t_crit()
     if any(r.name == REFERENCE and r.status == "ok" for r in results):
         plot(results, args.out / f"accuracy_ladder{suffix}.png", seed_fraction)
-    if args.markdown:
-        print("| rung | k_n [N/m] | dt / t_crit | dt [s] | D [mm] | wall [s] | CPU [s] | particle-steps/s "
-              "| S RMS error | S end difference | mean / max overlap / d_small | KE / KE_ref - 1 | status |")
-        print("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
-        for r in results:
-            print(f"| {r.name} | {r.kn:g} | {r.fraction:g} | {r.dt:.3g} | {1000 * r.D:g} | {r.wall_total_s:.0f} | "
-                  f"{r.cpu_total_s:.0f} | {r.particle_steps_per_s:.3g} | {r.S_rms_error:.4f} | "
-                  f"{r.S_end_difference:+.4f} | {r.overlap_mean_rel:.2e} / {r.overlap_max_rel:.2e} | "
-                  f"{r.ke_rel_to_reference:+.3f} | {r.status} |")
+    if args.markdown:                       # the docs' format, one home: benchmarks/tables.py
+        from tables import ladder_markdown
+        print(ladder_markdown(args.out / f"accuracy_ladder{suffix}.csv"))
         return
     for r in results:
         print(f"{r.name:18s} dt={r.dt:.3g} s  wall={r.wall_total_s:7.1f} s  cpu={r.cpu_total_s:7.1f} s  "

@@ -114,7 +114,7 @@ def ladder_markdown(path: Path) -> str:
            "| S RMS error | S end difference | mean / max overlap / d_small | KE / KE_ref - 1 | status |",
            "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in rungs:
-        x = {k: (float(v) if k not in ("name", "status") else v) for k, v in r.items()}
+        x = {k: (v if k in ("name", "status") else float(v or "nan")) for k, v in r.items()}
         out.append(f"| {x['name']} | {x['kn']:g} | {x['fraction']:g} | {x['dt']:.3g} | "
                    f"{1000 * x['D']:g} | {x['wall_total_s']:.0f} | {x['cpu_total_s']:.0f} | "
                    f"{x['particle_steps_per_s']:.3g} | {x['S_rms_error']:.4f} | "

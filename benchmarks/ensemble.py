@@ -16,6 +16,7 @@ SE, errors against the reference setting) are rewritten, with a table and a figu
     ensemble.py status dtkn60                  # members finished, CPU times
     ensemble.py report dtkn60 --markdown       # aggregates, figure, table
 """
+
 from __future__ import annotations
 
 import argparse
@@ -28,11 +29,17 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-from ensemblekit import plots, report                                            # noqa: E402
+from ensemblekit import plots, report  # noqa: E402
 from ensemblekit.config import DEFAULT_CONFIG, REPO, ConfigError, Study, load_study  # noqa: E402
-from ensemblekit.member import command, read_result, sha256, summary                     # noqa: E402
-from ensemblekit.runner import (Log, Paths, StudyError, acquire_lock, resolve_frozen,  # noqa: E402
-                                run_study)
+from ensemblekit.member import command, read_result, sha256, summary  # noqa: E402
+from ensemblekit.runner import (
+    Log,
+    Paths,
+    StudyError,
+    acquire_lock,
+    resolve_frozen,  # noqa: E402
+    run_study,
+)
 
 
 def _paths(a, study: Study) -> Paths:
@@ -46,16 +53,26 @@ def write_reports(study: Study, paths: Paths, figures: Path | None, log=None) ->
         sums = report.write_aggregates(study, paths.results, case)
         if not sums:
             continue
-        complete = all(s.row["members"] == len(study.seed_pairs) for s in sums) and len(sums) == len(study.settings)
-        text = (f"{study.name}, {case}: {report.choice(sums, complete)}\n\n" + report.markdown_table(sums) + "\n\n"
-                + report.caption(sums, study) + "\n")
+        complete = all(s.row["members"] == len(study.seed_pairs) for s in sums) and len(
+            sums
+        ) == len(study.settings)
+        text = (
+            f"{study.name}, {case}: {report.choice(sums, complete)}\n\n"
+            + report.markdown_table(sums)
+            + "\n\n"
+            + report.caption(sums, study)
+            + "\n"
+        )
         (paths.results / f"{case}_table.md").write_text(text)
         report.dump_json(sums, paths.results / f"{case}_settings.json")
         if figures is not None:
             figures.mkdir(parents=True, exist_ok=True)
-            plots.figure(sums, figures / f"ensemble_{study.name}_{case}.png",
-                         f"{study.name} {case}: D = {1000 * study.D:g} mm, {study.revolutions:g} revolutions, "
-                         f"ensemble mean S(t)")
+            plots.figure(
+                sums,
+                figures / f"ensemble_{study.name}_{case}.png",
+                f"{study.name} {case}: D = {1000 * study.D:g} mm, {study.revolutions:g} revolutions, "
+                f"ensemble mean S(t)",
+            )
 
 
 def cmd_run(a) -> int:
@@ -68,9 +85,14 @@ def cmd_run(a) -> int:
         for m in members:
             done = read_result(paths.resdir(m))
             state = "pending" if done is None else done["status"]
-            print(f"{m.name:24s} {state:9s} steps_per_tc {m.setting.steps_per_tc:.4f} kn_seed {m.setting.kn_seed:g}")
+            print(
+                f"{m.name:24s} {state:9s} steps_per_tc {m.setting.steps_per_tc:.4f} kn_seed {m.setting.kn_seed:g}"
+            )
         frozen = resolve_frozen(study, members[0].case, a.frozen_root, a.binary, a.casedir)
-        print("command of the first member:", " ".join(command(members[0], study, frozen, paths.rundir(members[0]), a.nice)))
+        print(
+            "command of the first member:",
+            " ".join(command(members[0], study, frozen, paths.rundir(members[0]), a.nice)),
+        )
         return 0
     paths.runs.mkdir(parents=True, exist_ok=True)
     lock = acquire_lock(paths.runs)
@@ -85,17 +107,27 @@ def cmd_run(a) -> int:
     figures = None if a.figures == "none" else Path(a.figures)
 
     def stop(signum, frame):
-        raise StudyError(f"runner stopped by signal {signum} (the running member ends with it and "
-                         "starts again on resume: rerun the same command)")
+        raise StudyError(
+            f"runner stopped by signal {signum} (the running member ends with it and "
+            "starts again on resume: rerun the same command)"
+        )
 
     signal.signal(signal.SIGTERM, stop)
     signal.signal(signal.SIGINT, stop)
     try:
         if a.max_members:
             pending = [m for m in members if read_result(paths.resdir(m)) is None]
-            members = [m for m in members if m not in pending[a.max_members:]]
-        run_study(study, members, frozen_of, paths, a.nice, log,
-                  lambda: write_reports(study, paths, figures), a.tick)
+            members = [m for m in members if m not in pending[a.max_members :]]
+        run_study(
+            study,
+            members,
+            frozen_of,
+            paths,
+            a.nice,
+            log,
+            lambda: write_reports(study, paths, figures),
+            a.tick,
+        )
         log(f"study {study.name}: runner finished")
     except (StudyError, ConfigError) as e:
         log(f"ERROR: {e}")
@@ -134,11 +166,17 @@ def cmd_report(a) -> int:
 
 def cmd_freeze(a) -> int:
     """Frozen case tree <root>/study-<sha> (git worktree, detached) and <root>/bin/liggghts-<sha>."""
-    short = subprocess.run(["git", "-C", str(REPO), "rev-parse", "--short=7", a.sha], check=True,
-                           capture_output=True, text=True).stdout.strip()
+    short = subprocess.run(
+        ["git", "-C", str(REPO), "rev-parse", "--short=7", a.sha],
+        check=True,
+        capture_output=True,
+        text=True,
+    ).stdout.strip()
     tree, binary = a.frozen_root / f"study-{short}", a.frozen_root / "bin" / f"liggghts-{short}"
     if not tree.exists():
-        subprocess.run(["git", "-C", str(REPO), "worktree", "add", "--detach", str(tree), short], check=True)
+        subprocess.run(
+            ["git", "-C", str(REPO), "worktree", "add", "--detach", str(tree), short], check=True
+        )
     if binary.exists():
         print(f"{binary} exists (sha256 {sha256(binary)}); not replaced")
     else:
@@ -147,45 +185,86 @@ def cmd_freeze(a) -> int:
         binary.parent.mkdir(parents=True, exist_ok=True)
         shutil.copy2(a.binary, binary)
         os.chmod(binary, 0o555)
-    print(f"frozen commit {short}: cases {tree / 'cases'}, binary {binary} (sha256 {sha256(binary)})")
-    print(f"set frozen.<case> = \"{short}\" in the study's config to use it")
+    print(
+        f"frozen commit {short}: cases {tree / 'cases'}, binary {binary} (sha256 {sha256(binary)})"
+    )
+    print(f'set frozen.<case> = "{short}" in the study\'s config to use it')
     return 0
 
 
 def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0], epilog=__doc__.split("\n", 2)[2],
-                                 formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap = argparse.ArgumentParser(
+        description=__doc__.split("\n")[0],
+        epilog=__doc__.split("\n", 2)[2],
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
     ap.add_argument("--config", type=Path, default=DEFAULT_CONFIG, help="study definitions (TOML)")
-    ap.add_argument("--runs", type=Path, default=REPO / "runs" / "ensemble", help="parent of the run folders")
-    ap.add_argument("--results", type=Path, default=REPO / "benchmarks" / "results" / "ensemble",
-                    help="parent of the result folders")
-    ap.add_argument("--frozen-root", type=Path, default=REPO.parent / "frozen",
-                    help="frozen case trees (study-<sha>/) and binaries (bin/liggghts-<sha>)")
+    ap.add_argument(
+        "--runs", type=Path, default=REPO / "runs" / "ensemble", help="parent of the run folders"
+    )
+    ap.add_argument(
+        "--results",
+        type=Path,
+        default=REPO / "benchmarks" / "results" / "ensemble",
+        help="parent of the result folders",
+    )
+    ap.add_argument(
+        "--frozen-root",
+        type=Path,
+        default=REPO.parent / "frozen",
+        help="frozen case trees (study-<sha>/) and binaries (bin/liggghts-<sha>)",
+    )
     sub = ap.add_subparsers(dest="cmd", required=True)
-    for name, fn, hlp in (("run", cmd_run, "run (or resume) the unfinished members of a study"),
-                          ("status", cmd_status, "list the members: finished (CPU time, S) or pending"),
-                          ("report", cmd_report, "rewrite the aggregates, table and figure")):
+    for name, fn, hlp in (
+        ("run", cmd_run, "run (or resume) the unfinished members of a study"),
+        ("status", cmd_status, "list the members: finished (CPU time, S) or pending"),
+        ("report", cmd_report, "rewrite the aggregates, table and figure"),
+    ):
         p = sub.add_parser(name, help=hlp)
         p.add_argument("study", help="study name in the config")
         p.add_argument("--case", choices=("dry", "wet"), default=None, help="only this case")
         p.set_defaults(func=fn)
         if name in ("run", "report"):
-            p.add_argument("--figures", default=str(REPO / "docs" / "figures"),
-                           help="folder of the figure ensemble_<study>_<case>.png, or 'none'")
+            p.add_argument(
+                "--figures",
+                default=str(REPO / "docs" / "figures"),
+                help="folder of the figure ensemble_<study>_<case>.png, or 'none'",
+            )
         if name == "report":
             p.add_argument("--markdown", action="store_true", help="print the tables")
         if name == "run":
-            p.add_argument("--nice", type=int, default=5, help="niceness of the LIGGGHTS runs (0 = no nice)")
-            p.add_argument("--binary", type=Path, default=None,
-                           help="LIGGGHTS binary instead of the frozen one (with --casedir; tests)")
-            p.add_argument("--casedir", type=Path, default=None, help="case folder instead of the frozen one")
-            p.add_argument("--dry-run", action="store_true", help="list the members and the first command only")
-            p.add_argument("--max-members", type=int, default=0, help="run at most N members now (0 = all)")
-            p.add_argument("--tick", type=float, default=60.0, help="seconds between progress lines of a member")
+            p.add_argument(
+                "--nice", type=int, default=5, help="niceness of the LIGGGHTS runs (0 = no nice)"
+            )
+            p.add_argument(
+                "--binary",
+                type=Path,
+                default=None,
+                help="LIGGGHTS binary instead of the frozen one (with --casedir; tests)",
+            )
+            p.add_argument(
+                "--casedir", type=Path, default=None, help="case folder instead of the frozen one"
+            )
+            p.add_argument(
+                "--dry-run", action="store_true", help="list the members and the first command only"
+            )
+            p.add_argument(
+                "--max-members", type=int, default=0, help="run at most N members now (0 = all)"
+            )
+            p.add_argument(
+                "--tick",
+                type=float,
+                default=60.0,
+                help="seconds between progress lines of a member",
+            )
     p = sub.add_parser("freeze", help=cmd_freeze.__doc__)
     p.add_argument("sha", help="commit of the case files (main's commit the binary was built from)")
-    p.add_argument("--binary", type=Path, default=Path(os.environ.get("LIGGGHTS_BIN", REPO / "build" / "liggghts")),
-                   help="binary to copy (default $LIGGGHTS_BIN, else build/liggghts)")
+    p.add_argument(
+        "--binary",
+        type=Path,
+        default=Path(os.environ.get("LIGGGHTS_BIN", REPO / "build" / "liggghts")),
+        help="binary to copy (default $LIGGGHTS_BIN, else build/liggghts)",
+    )
     p.set_defaults(func=cmd_freeze)
     a = ap.parse_args(argv)
     try:

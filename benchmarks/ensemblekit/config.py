@@ -1,17 +1,19 @@
 """Study definitions (benchmarks/ensemble_studies.toml) and the members they expand to."""
+
 from __future__ import annotations
 
-import tomllib
 from dataclasses import dataclass
 from pathlib import Path
+
+import tomllib
 
 from .timestep import steps_per_contact_time
 
 REPO = Path(__file__).resolve().parents[2]
 DEFAULT_CONFIG = REPO / "benchmarks" / "ensemble_studies.toml"
 CASES = ("dry", "wet")
-KN_SEED = 1000.0          # cases/drum_common.in: kn_seed default [N/m] (k_n = kn_seed D / 0.5 m)
-RESTITUTION = 0.95        # cases/drum_common.in: restitution default (enters t_c / t_crit)
+KN_SEED = 1000.0  # cases/drum_common.in: kn_seed default [N/m] (k_n = kn_seed D / 0.5 m)
+RESTITUTION = 0.95  # cases/drum_common.in: restitution default (enters t_c / t_crit)
 
 
 KEYS = {"preset", "D", "revolutions", "cases", "settings", "seeds", "cell", "frozen"}
@@ -23,8 +25,8 @@ class ConfigError(ValueError):
 
 @dataclass(frozen=True)
 class Setting:
-    fraction: float        # dt / t_crit of the small-small normal spring-dashpot
-    kn_factor: float       # k_n / the cases' k_n
+    fraction: float  # dt / t_crit of the small-small normal spring-dashpot
+    kn_factor: float  # k_n / the cases' k_n
 
     @property
     def name(self) -> str:
@@ -43,7 +45,7 @@ class Setting:
 class Member:
     case: str
     setting: Setting
-    seed_index: int                    # 1-based
+    seed_index: int  # 1-based
     seeds: tuple[int, int]
 
     @property
@@ -60,7 +62,7 @@ class Study:
     cases: tuple[str, ...]
     settings: tuple[Setting, ...]
     seed_pairs: tuple[tuple[int, int], ...]
-    cell: float | None                 # None = drumpost's auto rule
+    cell: float | None  # None = drumpost's auto rule
     frozen: dict[str, str]
 
     @property
@@ -69,8 +71,13 @@ class Study:
 
     def members(self, case: str | None = None) -> list[Member]:
         """Run order: case, then setting (config order), then insertion seed."""
-        return [Member(c, s, k + 1, pair) for c in self.cases if case in (None, c)
-                for s in self.settings for k, pair in enumerate(self.seed_pairs)]
+        return [
+            Member(c, s, k + 1, pair)
+            for c in self.cases
+            if case in (None, c)
+            for s in self.settings
+            for k, pair in enumerate(self.seed_pairs)
+        ]
 
 
 def _need(table: dict, key: str, where: str):
@@ -93,10 +100,14 @@ def _settings(raw, where: str) -> tuple[Setting, ...]:
     out = []
     for item in raw:
         if not isinstance(item, list) or len(item) != 2:
-            raise ConfigError(f"{where}: settings must be [dt/t_crit, k_n factor] pairs, got {item!r}")
+            raise ConfigError(
+                f"{where}: settings must be [dt/t_crit, k_n factor] pairs, got {item!r}"
+            )
         f = _positive(item[0], "dt/t_crit", where)
         if f >= 1.0:
-            raise ConfigError(f"{where}: dt/t_crit must be in (0, 1) (1 = the stability limit), got {f}")
+            raise ConfigError(
+                f"{where}: dt/t_crit must be in (0, 1) (1 = the stability limit), got {f}"
+            )
         out.append(Setting(f, _positive(item[1], "k_n factor", where)))
     if not out:
         raise ConfigError(f"{where}: settings is empty")
@@ -110,7 +121,9 @@ def _seed_pairs(raw, n: int, where: str) -> tuple[tuple[int, int], ...]:
     if any(len(p) != 2 or min(p) <= 10000 for p in pairs):
         raise ConfigError(f"{where}: seed_pairs must be [seed_small, seed_large] primes > 10000")
     if not 1 <= n <= len(pairs):
-        raise ConfigError(f"{where}: seeds must be 1..{len(pairs)} (the number of seed_pairs), got {n}")
+        raise ConfigError(
+            f"{where}: seeds must be 1..{len(pairs)} (the number of seed_pairs), got {n}"
+        )
     return tuple(pairs[:n])
 
 
@@ -120,21 +133,31 @@ def load_study(name: str, path: Path = DEFAULT_CONFIG) -> Study:
         doc = tomllib.load(fh)
     studies = doc.get("studies", {})
     if name not in studies:
-        raise ConfigError(f"study '{name}' is not defined in {path} (defined: {', '.join(studies) or 'none'})")
+        raise ConfigError(
+            f"study '{name}' is not defined in {path} (defined: {', '.join(studies) or 'none'})"
+        )
     t, where = studies[name], f"{path}: studies.{name}"
     unknown = sorted(set(t) - KEYS)
     if unknown:
-        raise ConfigError(f"{where}: unknown key(s) {', '.join(unknown)} (allowed: {', '.join(sorted(KEYS))})")
+        raise ConfigError(
+            f"{where}: unknown key(s) {', '.join(unknown)} (allowed: {', '.join(sorted(KEYS))})"
+        )
     cases = tuple(_need(t, "cases", where))
     bad = [c for c in cases if c not in CASES]
     if bad or not cases:
         raise ConfigError(f"{where}: cases must be a non-empty list of {CASES}, got {list(cases)}")
     cell = t.get("cell", "auto")
     frozen = dict(t.get("frozen", {}))
-    return Study(name=name, preset=str(_need(t, "preset", where)),
-                 D=_positive(_need(t, "D", where), "D", where),
-                 revolutions=_positive(_need(t, "revolutions", where), "revolutions", where),
-                 cases=cases, settings=_settings(_need(t, "settings", where), where),
-                 seed_pairs=_seed_pairs(_need(doc, "seed_pairs", str(path)), int(_need(t, "seeds", where)), where),
-                 cell=None if cell == "auto" else _positive(cell, "cell", where),
-                 frozen={c: str(frozen.get(c, "")) for c in cases})
+    return Study(
+        name=name,
+        preset=str(_need(t, "preset", where)),
+        D=_positive(_need(t, "D", where), "D", where),
+        revolutions=_positive(_need(t, "revolutions", where), "revolutions", where),
+        cases=cases,
+        settings=_settings(_need(t, "settings", where), where),
+        seed_pairs=_seed_pairs(
+            _need(doc, "seed_pairs", str(path)), int(_need(t, "seeds", where)), where
+        ),
+        cell=None if cell == "auto" else _positive(cell, "cell", where),
+        frozen={c: str(frozen.get(c, "")) for c in cases},
+    )

@@ -7,6 +7,7 @@ CSVs). member.json is written last, atomically: a member is finished iff it pars
 "complete" or "failed" and the CSVs still have the recorded hashes. A run folder without a
 finished result belongs to a killed attempt and is removed before the member runs again.
 """
+
 from __future__ import annotations
 
 import csv
@@ -16,7 +17,6 @@ import json
 import math
 import os
 import re
-import resource
 import shutil
 import signal
 import subprocess
@@ -30,10 +30,12 @@ import numpy as np
 
 from .config import Member, Study
 
-D_SMALL = 0.002            # cases/drum_common.in d_small [m]: overlaps are given per d_small
+D_SMALL = 0.002  # cases/drum_common.in d_small [m]: overlaps are given per d_small
 RESULT_FILES = ("S.csv", "thermo.csv")
 _LOOP = re.compile(r"Loop time of (\S+) on \d+ procs for (\d+) steps with (\d+) atoms")
-_CHECK = re.compile(r"^check/timestep/lsd: dt = (\S+) s, critical step (\S+) s \((.*?)\), dt/t_crit")
+_CHECK = re.compile(
+    r"^check/timestep/lsd: dt = (\S+) s, critical step (\S+) s \((.*?)\), dt/t_crit"
+)
 _KN = re.compile(r"^drum: kn = (\S+) N/m, dt = (\S+) s, small-small contact time (\S+) s")
 _COUNTS = re.compile(r"^drum: D = (\S+) m, L = \S+ m, N_small = (\d+), N_large = (\d+)")
 _PHI = re.compile(r"^drum: reached packing fraction (\S+)")
@@ -43,6 +45,7 @@ _FILL = re.compile(r"^drum: reached fill fraction (\S+)")
 @dataclass(frozen=True)
 class Frozen:
     """The case files and the binary a study runs with."""
+
     commit: str
     casedir: Path
     binary: Path
@@ -78,20 +81,54 @@ def summary(res: dict) -> str:
     """One line about a finished member (status lists and the runner's log)."""
     if res["status"] != "complete":
         return f"FAILED ({res.get('error', '')})"
-    return (f"complete: {res['wall_s'] / 60:.1f} min wall, {res['cpu_s'] / 60:.1f} min CPU, "
-            f"{res['rotation_steps']} rotation steps, S last {res['S_last']:.4f}, commit {res['commit']}")
+    return (
+        f"complete: {res['wall_s'] / 60:.1f} min wall, {res['cpu_s'] / 60:.1f} min CPU, "
+        f"{res['rotation_steps']} rotation steps, S last {res['S_last']:.4f}, commit {res['commit']}"
+    )
 
 
 def command(member: Member, study: Study, frozen: Frozen, rundir: Path, nice: int) -> list[str]:
     s = member.setting
     cmd = [] if nice == 0 else ["nice", "-n", str(nice)]
-    cmd += [str(frozen.binary), "-echo", "none", "-log", "none",
-            "-in", str(frozen.casedir / f"drum_{member.case}.in"),
-            "-var", "casedir", str(frozen.casedir), "-var", "preset", study.preset,
-            "-var", "D", repr(study.D), "-var", "revolutions", repr(study.revolutions),
-            "-var", "seed_small", str(member.seeds[0]), "-var", "seed_large", str(member.seeds[1]),
-            "-var", "steps_per_tc", repr(s.steps_per_tc), "-var", "kn_seed", repr(s.kn_seed),
-            "-var", "dt_check_warn", "yes", "-var", "rundir", str(rundir)]
+    cmd += [
+        str(frozen.binary),
+        "-echo",
+        "none",
+        "-log",
+        "none",
+        "-in",
+        str(frozen.casedir / f"drum_{member.case}.in"),
+        "-var",
+        "casedir",
+        str(frozen.casedir),
+        "-var",
+        "preset",
+        study.preset,
+        "-var",
+        "D",
+        repr(study.D),
+        "-var",
+        "revolutions",
+        repr(study.revolutions),
+        "-var",
+        "seed_small",
+        str(member.seeds[0]),
+        "-var",
+        "seed_large",
+        str(member.seeds[1]),
+        "-var",
+        "steps_per_tc",
+        repr(s.steps_per_tc),
+        "-var",
+        "kn_seed",
+        repr(s.kn_seed),
+        "-var",
+        "dt_check_warn",
+        "yes",
+        "-var",
+        "rundir",
+        str(rundir),
+    ]
     return cmd
 
 
@@ -104,14 +141,16 @@ def _die_with_parent() -> None:
         pass
 
 
-def run_liggghts(cmd: list[str], cwd: Path, screen: Path,
-                 tick: Callable[[float], None], every_s: float = 60.0) -> tuple[int, float, float]:
+def run_liggghts(
+    cmd: list[str], cwd: Path, screen: Path, tick: Callable[[float], None], every_s: float = 60.0
+) -> tuple[int, float, float]:
     """Run cmd (stdout+stderr into `screen`), calling tick(elapsed) every `every_s`;
     returns (exit status, wall s, CPU s of the process: user + sys from wait4)."""
     t0 = time.monotonic()
     with open(screen, "w") as out:
-        proc = subprocess.Popen(cmd, cwd=cwd, stdout=out, stderr=subprocess.STDOUT,
-                                preexec_fn=_die_with_parent)
+        proc = subprocess.Popen(
+            cmd, cwd=cwd, stdout=out, stderr=subprocess.STDOUT, preexec_fn=_die_with_parent
+        )
     next_tick = t0 + every_s
     try:
         while True:
@@ -123,7 +162,7 @@ def run_liggghts(cmd: list[str], cwd: Path, screen: Path,
                 next_tick += every_s
             time.sleep(1.0)
     except BaseException:
-        proc.terminate()       # the runner stops: so does its LIGGGHTS process
+        proc.terminate()  # the runner stops: so does its LIGGGHTS process
         os.waitpid(proc.pid, 0)
         raise
     proc.returncode = os.waitstatus_to_exitcode(status)
@@ -137,7 +176,9 @@ _DUMP_STEP = re.compile(r"particles_(\d+)\.dump$")
 def rotation_progress(rundir: Path, screen: Path) -> float | None:
     """Revolutions reached by the rotation phase, from the last particle dump (the thermo log is
     block-buffered); None while filling and settling (no dump yet)."""
-    steps = [int(m.group(1)) for p in rundir.glob("particles_*.dump") if (m := _DUMP_STEP.search(p.name))]
+    steps = [
+        int(m.group(1)) for p in rundir.glob("particles_*.dump") if (m := _DUMP_STEP.search(p.name))
+    ]
     try:
         m = _NROT.search(screen.read_text(errors="replace"))
     except OSError:
@@ -152,12 +193,19 @@ def parse_run_log(text: str) -> dict:
     out: dict = {"done": "drum: done" in text}
     lines = text.splitlines()
     for l in lines:
-        for key, rx, conv in (("kn", _KN, float), ("counts", _COUNTS, str), ("phi_reached", _PHI, float),
-                              ("fill_reached", _FILL, float)):
+        for key, rx, conv in (
+            ("kn", _KN, float),
+            ("counts", _COUNTS, str),
+            ("phi_reached", _PHI, float),
+            ("fill_reached", _FILL, float),
+        ):
             m = rx.match(l)
             if m:
-                out[key] = [float(g) if key != "counts" else g for g in m.groups()] if key in ("kn", "counts") \
+                out[key] = (
+                    [float(g) if key != "counts" else g for g in m.groups()]
+                    if key in ("kn", "counts")
                     else conv(m.group(1))
+                )
     checks = [l for l in lines if _CHECK.match(l)]
     if checks:
         m = _CHECK.match(checks[-1])
@@ -176,6 +224,7 @@ def overlaps(rundir: Path) -> tuple[float, float]:
     """Mean and max overlap / d_small of the touching pairs of all pair dumps (dry: column 19,
     delta, cases/include/lsd_wet0.in); NaN if the dumps carry no delta column (wet)."""
     from drumpost.dumpio import iter_text_frames
+
     total, count, largest = 0.0, 0, 0.0
     for f in sorted(rundir.glob("pairs_*.dump")):
         for fr in iter_text_frames(f):
@@ -196,20 +245,34 @@ def write_thermo_csv(log: Path, path: Path) -> dict:
     """The rotation phase's thermo (drumpost.runinfo.parse_log keeps the chain after the last
     reset_timestep) as CSV; returns its means."""
     from drumpost.runinfo import parse_log
+
     th = parse_log(log).thermo
-    cols = {"step": "Step", "time": "Time", "revolutions": "revs", "ke_trans": "KinEng",
-            "ke_rot": "erot", "contacts": "contacts", "bridges": "bridges"}
+    cols = {
+        "step": "Step",
+        "time": "Time",
+        "revolutions": "revs",
+        "ke_trans": "KinEng",
+        "ke_rot": "erot",
+        "contacts": "contacts",
+        "bridges": "bridges",
+    }
     missing = [v for v in cols.values() if v not in th]
     if missing:
-        raise RuntimeError(f"{log}: thermo columns {missing} missing (cases/drum_common.in thermo_style)")
+        raise RuntimeError(
+            f"{log}: thermo columns {missing} missing (cases/drum_common.in thermo_style)"
+        )
     with open(path, "w", newline="") as fh:
         w = csv.writer(fh)
         w.writerow(cols)
         for row in zip(*(th[v] for v in cols.values())):
             w.writerow([f"{x:.10g}" for x in row])
     ke = th["KinEng"] + th["erot"]
-    return {"ke_mean_J": float(np.mean(ke)), "ke_max_J": float(np.max(ke)),
-            "contacts_mean": float(np.mean(th["contacts"])), "bridges_mean": float(np.mean(th["bridges"]))}
+    return {
+        "ke_mean_J": float(np.mean(ke)),
+        "ke_max_J": float(np.max(ke)),
+        "contacts_mean": float(np.mean(th["contacts"])),
+        "bridges_mean": float(np.mean(th["bridges"])),
+    }
 
 
 def write_segregation_csv(rundir: Path, path: Path, cell: float | None) -> dict:
@@ -217,9 +280,22 @@ def write_segregation_csv(rundir: Path, path: Path, cell: float | None) -> dict:
     tmp = rundir / "S.csv"
     tmp.unlink(missing_ok=True)
     drumpost = Path(sys.executable).parent / "drumpost"
-    subprocess.run([str(drumpost), "segregation", str(rundir), "--csv", str(tmp),
-                    "--cell", "auto" if cell is None else repr(cell), "--quiet", "--no-progress"],
-                   check=True, capture_output=True, text=True)
+    subprocess.run(
+        [
+            str(drumpost),
+            "segregation",
+            str(rundir),
+            "--csv",
+            str(tmp),
+            "--cell",
+            "auto" if cell is None else repr(cell),
+            "--quiet",
+            "--no-progress",
+        ],
+        check=True,
+        capture_output=True,
+        text=True,
+    )
     shutil.copyfile(tmp, path)
     with open(path) as fh:
         rows = list(csv.DictReader(fh))

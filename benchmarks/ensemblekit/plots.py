@@ -1,4 +1,5 @@
 """The study figure: error of each setting against its CPU time, and the ensemble S(t) curves."""
+
 from __future__ import annotations
 
 from pathlib import Path
@@ -7,8 +8,8 @@ import numpy as np
 
 from .report import SettingSummary
 
-_MARKER = {1.0: "o", 0.5: "s", 0.25: "^"}            # k_n factor
-_COLOUR = {0.1: "C0", 0.2: "C1", 0.3: "C3"}           # dt / t_crit
+_MARKER = {1.0: "o", 0.5: "s", 0.25: "^"}  # k_n factor
+_COLOUR = {0.1: "C0", 0.2: "C1", 0.3: "C3"}  # dt / t_crit
 
 
 def _style(s: SettingSummary) -> tuple[str, str]:
@@ -24,46 +25,84 @@ def _z_panel(ax, sums: list[SettingSummary], ref) -> None:
         ax.plot(s.row["cpu_s_mean"] / 60.0, s.row["z_rms"], mk, color=c, ms=8)
     ax.axhline(1.0, color="k", lw=1.0)
     ax.axhline(np.sqrt(2.0), color="grey", lw=1.0, ls="--")
-    ax.text(0.02, 1.0, " rule: z_rms <= 1", transform=ax.get_yaxis_transform(), va="bottom", fontsize=7)
-    ax.text(0.02, np.sqrt(2.0), " sqrt 2: two ensembles of one setting (mean)", transform=ax.get_yaxis_transform(),
-            va="bottom", fontsize=7, color="dimgrey")
+    ax.text(
+        0.02, 1.0, " rule: z_rms <= 1", transform=ax.get_yaxis_transform(), va="bottom", fontsize=7
+    )
+    ax.text(
+        0.02,
+        np.sqrt(2.0),
+        " sqrt 2: two ensembles of one setting (mean)",
+        transform=ax.get_yaxis_transform(),
+        va="bottom",
+        fontsize=7,
+        color="dimgrey",
+    )
     if ref is not None:
         ax.axvline(ref.row["cpu_s_mean"] / 60.0, color="C0", lw=0.8, ls=":")
     ax.set_xscale("log")
     ax.set_ylim(bottom=0.0)
     ax.set_xlabel("CPU time per member [min]")
     ax.set_ylabel("z_rms = RMS over t of |mean S - mean S_ref| / SE_ref")
-    ax.set_title("error of S(t) in reference standard errors\n(dotted: the reference's CPU time)", fontsize=8)
+    ax.set_title(
+        "error of S(t) in reference standard errors\n(dotted: the reference's CPU time)", fontsize=8
+    )
     ax.grid(True, which="both", alpha=0.3)
 
 
 def figure(sums: list[SettingSummary], path: Path, title: str) -> None:
     import matplotlib
+
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+
     ref = next((s for s in sums if s.row["within_1se"] == "reference"), None)
-    fig, (ax, axz, ax2) = plt.subplots(1, 3, figsize=(17, 5.0), gridspec_kw={"width_ratios": [1.2, 0.8, 1.1]})
+    fig, (ax, axz, ax2) = plt.subplots(
+        1, 3, figsize=(17, 5.0), gridspec_kw={"width_ratios": [1.2, 0.8, 1.1]}
+    )
     for s in sums:
         r = s.row
         mk, c = _style(s)
-        ax.errorbar(r["cpu_s_mean"] / 60.0, r["dS_steady"], yerr=r["dS_steady_se"],
-                    xerr=(r["cpu_s_se"] / 60.0 if np.isfinite(r["cpu_s_se"]) else None),
-                    fmt=mk, color=c, ms=8, capsize=3, mfc=c if s is not ref else "white", mew=1.5)
+        ax.errorbar(
+            r["cpu_s_mean"] / 60.0,
+            r["dS_steady"],
+            yerr=r["dS_steady_se"],
+            xerr=(r["cpu_s_se"] / 60.0 if np.isfinite(r["cpu_s_se"]) else None),
+            fmt=mk,
+            color=c,
+            ms=8,
+            capsize=3,
+            mfc=c if s is not ref else "white",
+            mew=1.5,
+        )
         label = f"{r['dt_over_tcrit']:g} t_crit, k_n x {r['kn_factor']:g}  (n={r['members']}"
         label += ")" if s is ref else f", z_rms {r['z_rms']:.1f})"
-        ax.annotate(label, (r["cpu_s_mean"] / 60.0, r["dS_steady"]), fontsize=7,
-                    xytext=(6, 4), textcoords="offset points")
+        ax.annotate(
+            label,
+            (r["cpu_s_mean"] / 60.0, r["dS_steady"]),
+            fontsize=7,
+            xytext=(6, 4),
+            textcoords="offset points",
+        )
     if ref is not None and np.isfinite(ref.row["S_steady_se"]):
         se = ref.row["S_steady_se"]
         ax.axhspan(-se, se, color="grey", alpha=0.2, lw=0)
-        ax.text(0.01, 0.02, "grey band: ± 1 SE of the reference's steady S", transform=ax.transAxes,
-                fontsize=7, color="dimgrey")
+        ax.text(
+            0.01,
+            0.02,
+            "grey band: ± 1 SE of the reference's steady S",
+            transform=ax.transAxes,
+            fontsize=7,
+            color="dimgrey",
+        )
     ax.axhline(0.0, color="k", lw=0.6)
     ax.set_xscale("log")
     ax.set_xlabel("CPU time per member [min] (mean ± SE over the insertion seeds)")
     ax.set_ylabel("steady S − steady S of the reference (± SE of the difference)")
-    ax.set_title("error against cost; colour = dt / t_crit (0.1 blue, 0.2 orange, 0.3 red),\n"
-                 "marker = k_n factor (1 circle, 1/2 square, 1/4 triangle)", fontsize=8)
+    ax.set_title(
+        "error against cost; colour = dt / t_crit (0.1 blue, 0.2 orange, 0.3 red),\n"
+        "marker = k_n factor (1 circle, 1/2 square, 1/4 triangle)",
+        fontsize=8,
+    )
     ax.grid(True, which="both", alpha=0.3)
     ax.margins(x=0.25)
     _z_panel(axz, sums, ref)
@@ -71,8 +110,14 @@ def figure(sums: list[SettingSummary], path: Path, title: str) -> None:
         mk, c = _style(s)
         g, m, se = s.stats.series.x, s.stats.series.mean, s.stats.series.se
         lw = 2.5 if s is ref else 1.0
-        ax2.plot(g, m, color=c, lw=lw, ls="-" if s.setting.kn_factor == 1.0 else ("--" if s.setting.kn_factor == 0.5 else ":"),
-                 label=f"{s.setting.fraction:g} t_crit, k_n x {s.setting.kn_factor:g}")
+        ax2.plot(
+            g,
+            m,
+            color=c,
+            lw=lw,
+            ls="-" if s.setting.kn_factor == 1.0 else ("--" if s.setting.kn_factor == 0.5 else ":"),
+            label=f"{s.setting.fraction:g} t_crit, k_n x {s.setting.kn_factor:g}",
+        )
         if s is ref and np.isfinite(se).any():
             ax2.fill_between(g, m - se, m + se, color=c, alpha=0.25, lw=0, label="reference ± 1 SE")
     ax2.set_xlabel("revolutions")

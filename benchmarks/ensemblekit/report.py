@@ -1,4 +1,5 @@
 """Per-setting aggregates of a study from its member results: CSVs, a Markdown table, a figure."""
+
 from __future__ import annotations
 
 import csv
@@ -27,8 +28,11 @@ class SettingSummary:
 def _curve(resdir: Path) -> np.ndarray:
     """(step, revolutions, S) rows of a member's S.csv (frames without S dropped)."""
     with open(resdir / "S.csv") as fh:
-        rows = [(float(r["step"]), float(r["revolutions"]), float(r["S"]))
-                for r in csv.DictReader(fh) if r["S"] != ""]
+        rows = [
+            (float(r["step"]), float(r["revolutions"]), float(r["S"]))
+            for r in csv.DictReader(fh)
+            if r["S"] != ""
+        ]
     return np.array(rows)
 
 
@@ -45,7 +49,9 @@ def summarize(study: Study, results: Path, case: str) -> list[SettingSummary]:
                 names.append(d.name)
                 curves.append(_curve(d))
         if res:
-            sums.append(SettingSummary(case, s, res, SettingStats(member_curves(names, curves), None), {}))
+            sums.append(
+                SettingSummary(case, s, res, SettingStats(member_curves(names, curves), None), {})
+            )
     ref = next((x for x in sums if x.setting == study.reference), None)
     stages = reference_stages(ref.stats.series) if ref and len(ref.members) > 1 else None
     for x in sums:
@@ -63,26 +69,62 @@ def _row(x: SettingSummary, ref: SettingSummary | None) -> dict:
     ke, ke_se = mean_se(col("ke_mean_J"))
     e_lo, e_hi = restitution_error_range(x.setting.fraction, RESTITUTION)
     p = x.stats.plateau
-    row = {"case": x.case, "setting": x.setting.name, "dt_over_tcrit": x.setting.fraction,
-           "kn_factor": x.setting.kn_factor, "kn": m[0]["kn"], "dt": m[0]["dt"], "members": len(m),
-           "cpu_s_mean": cpu, "cpu_s_se": cpu_se, "rotation_steps": m[0]["rotation_steps"],
-           "S_steady_mean": p.estimate.mean if p else math.nan, "S_steady_se": p.estimate.se if p else math.nan,
-           "steady_window_rev": f"{p.window.start:.3g}-{p.window.end:.3g}" if p else "",
-           "S_last_mean": float(np.mean(col("S_last"))), "ke_mean_J": ke, "ke_se_J": ke_se,
-           "overlap_mean_rel": float(np.nanmean(col("overlap_mean_rel"))) if x.case == "dry" else math.nan,
-           "overlap_max_rel": float(np.nanmax(col("overlap_max_rel"))) if x.case == "dry" else math.nan,
-           "bridges_mean": float(np.mean(col("bridges_mean"))),
-           "restitution_err_min": e_lo, "restitution_err_max": e_hi,
-           "z_rms": math.nan, "z_comb_rms": math.nan, "dS_steady": math.nan, "dS_steady_se": math.nan,
-           "welch": "", "ke_over_ref": math.nan, "within_1se": "n/a", "commit": m[0]["commit"],
-           "binary_sha256": m[0]["binary_sha256"][:12]}
+    row = {
+        "case": x.case,
+        "setting": x.setting.name,
+        "dt_over_tcrit": x.setting.fraction,
+        "kn_factor": x.setting.kn_factor,
+        "kn": m[0]["kn"],
+        "dt": m[0]["dt"],
+        "members": len(m),
+        "cpu_s_mean": cpu,
+        "cpu_s_se": cpu_se,
+        "rotation_steps": m[0]["rotation_steps"],
+        "S_steady_mean": p.estimate.mean if p else math.nan,
+        "S_steady_se": p.estimate.se if p else math.nan,
+        "steady_window_rev": f"{p.window.start:.3g}-{p.window.end:.3g}" if p else "",
+        "S_last_mean": float(np.mean(col("S_last"))),
+        "ke_mean_J": ke,
+        "ke_se_J": ke_se,
+        "overlap_mean_rel": float(np.nanmean(col("overlap_mean_rel")))
+        if x.case == "dry"
+        else math.nan,
+        "overlap_max_rel": float(np.nanmax(col("overlap_max_rel")))
+        if x.case == "dry"
+        else math.nan,
+        "bridges_mean": float(np.mean(col("bridges_mean"))),
+        "restitution_err_min": e_lo,
+        "restitution_err_max": e_hi,
+        "z_rms": math.nan,
+        "z_comb_rms": math.nan,
+        "dS_steady": math.nan,
+        "dS_steady_se": math.nan,
+        "welch": "",
+        "ke_over_ref": math.nan,
+        "within_1se": "n/a",
+        "commit": m[0]["commit"],
+        "binary_sha256": m[0]["binary_sha256"][:12],
+    }
     if ref is x:
-        row.update(z_rms=0.0, z_comb_rms=0.0, dS_steady=0.0, dS_steady_se=row["S_steady_se"],
-                   ke_over_ref=1.0, within_1se="reference")
+        row.update(
+            z_rms=0.0,
+            z_comb_rms=0.0,
+            dS_steady=0.0,
+            dS_steady_se=row["S_steady_se"],
+            ke_over_ref=1.0,
+            within_1se="reference",
+        )
     elif ref is not None:
         e = errors_against(x.stats, ref.stats)
-        row.update(z_rms=e.z_rms, z_comb_rms=e.z_comb_rms, dS_steady=e.d_steady, dS_steady_se=e.d_steady_se,
-                   welch=e.welch, ke_over_ref=ke / ref.row["ke_mean_J"], within_1se=e.within)
+        row.update(
+            z_rms=e.z_rms,
+            z_comb_rms=e.z_comb_rms,
+            dS_steady=e.d_steady,
+            dS_steady_se=e.d_steady_se,
+            welch=e.welch,
+            ke_over_ref=ke / ref.row["ke_mean_J"],
+            within_1se=e.within,
+        )
     return row
 
 
@@ -93,14 +135,24 @@ def write_aggregates(study: Study, results: Path, case: str) -> list[SettingSumm
     if not sums:
         return sums
     keys = list(sums[0].row)
-    _write_csv(results / f"{case}_settings.csv", keys,
-               [[_fmt(s.row[k]) for k in keys] for s in sums])
+    _write_csv(
+        results / f"{case}_settings.csv", keys, [[_fmt(s.row[k]) for k in keys] for s in sums]
+    )
     n = min(s.stats.series.x.size for s in sums)
     head = ["revolutions"] + [f"{s.setting.name}_{q}" for s in sums for q in ("mean", "se", "n")]
-    rows = [[_fmt(sums[0].stats.series.x[i])] +
-            [v for s in sums for v in (_fmt(s.stats.series.mean[i]), _fmt(s.stats.series.se[i]),
-                                       str(int(s.stats.series.n[i])))]
-            for i in range(n)]
+    rows = [
+        [_fmt(sums[0].stats.series.x[i])]
+        + [
+            v
+            for s in sums
+            for v in (
+                _fmt(s.stats.series.mean[i]),
+                _fmt(s.stats.series.se[i]),
+                str(int(s.stats.series.n[i])),
+            )
+        ]
+        for i in range(n)
+    ]
     _write_csv(results / f"{case}_S_mean.csv", head, rows)
     return sums
 
@@ -119,20 +171,23 @@ def _write_csv(path: Path, head: list[str], rows: list[list[str]]) -> None:
 
 
 def markdown_table(sums: list[SettingSummary]) -> str:
-    head = ("| dt / t_crit | k_n factor | k_n [N/m] | dt [s] | members | CPU per member [s] | steady S ± SE "
-            "| ΔS_steady ± SE (95 % CI verdict) | z_rms [SE_ref] | z_comb | KE / KE_ref | mean / max overlap / d_small "
-            "| bridges | restitution error of one collision | within 1 SE |")
+    head = (
+        "| dt / t_crit | k_n factor | k_n [N/m] | dt [s] | members | CPU per member [s] | steady S ± SE "
+        "| ΔS_steady ± SE (95 % CI verdict) | z_rms [SE_ref] | z_comb | KE / KE_ref | mean / max overlap / d_small "
+        "| bridges | restitution error of one collision | within 1 SE |"
+    )
     lines = [head, "|" + "---|" * (head.count("|") - 1)]
     for s in sums:
         r = s.row
-        ov = (f"{r['overlap_mean_rel']:.2e} / {r['overlap_max_rel']:.2e}" if s.case == "dry" else "-")
+        ov = f"{r['overlap_mean_rel']:.2e} / {r['overlap_max_rel']:.2e}" if s.case == "dry" else "-"
         lines.append(
             f"| {r['dt_over_tcrit']:g} | {r['kn_factor']:g} | {r['kn']:.4g} | {r['dt']:.3g} | {r['members']} | "
             f"{r['cpu_s_mean']:.0f} ± {_se(r['cpu_s_se'], 0)} | {r['S_steady_mean']:.4f} ± {_se(r['S_steady_se'], 4)} | "
             f"{r['dS_steady']:+.4f} ± {_se(r['dS_steady_se'], 4)} {('(' + r['welch'] + ')') if r['welch'] else ''} | "
             f"{r['z_rms']:.2f} | {r['z_comb_rms']:.2f} | "
             f"{r['ke_over_ref']:.3f} | {ov} | {r['bridges_mean']:.0f} | "
-            f"{100 * r['restitution_err_min']:+.2f} .. {100 * r['restitution_err_max']:+.2f} % | {r['within_1se']} |")
+            f"{100 * r['restitution_err_min']:+.2f} .. {100 * r['restitution_err_max']:+.2f} % | {r['within_1se']} |"
+        )
     return "\n".join(lines)
 
 
@@ -147,8 +202,10 @@ def choice(sums: list[SettingSummary], complete: bool) -> str:
         return "no setting has a reference to compare with yet"
     best = min(ok, key=lambda s: s.row["cpu_s_mean"])
     note = "" if complete else " (among the settings finished so far)"
-    return (f"cheapest setting within one SE of the reference{note}: dt = {best.row['dt_over_tcrit']:g} t_crit, "
-            f"k_n x {best.row['kn_factor']:g} ({best.row['cpu_s_mean']:.0f} CPU s per member)")
+    return (
+        f"cheapest setting within one SE of the reference{note}: dt = {best.row['dt_over_tcrit']:g} t_crit, "
+        f"k_n x {best.row['kn_factor']:g} ({best.row['cpu_s_mean']:.0f} CPU s per member)"
+    )
 
 
 def _cpu_model() -> str:
@@ -164,13 +221,16 @@ def _cpu_model() -> str:
 def caption(sums: list[SettingSummary], study: Study) -> str:
     """When, where and with what the members were made."""
     import os
+
     done = sorted(r["finished_utc"] for s in sums for r in s.members)
     commits = sorted({r["commit"] for s in sums for r in s.members})
     case = sums[0].case
-    return (f"*{sum(len(s.members) for s in sums)} members finished {done[0][:16]}Z to {done[-1][:16]}Z on "
-            f"{_cpu_model()} ({os.cpu_count()} cores, shared; CPU time = user + sys of one LIGGGHTS process), "
-            f"cases and binary of commit {', '.join(commits)}; "
-            f"`benchmarks/ensemble.py run {study.name} --case {case}`.*")
+    return (
+        f"*{sum(len(s.members) for s in sums)} members finished {done[0][:16]}Z to {done[-1][:16]}Z on "
+        f"{_cpu_model()} ({os.cpu_count()} cores, shared; CPU time = user + sys of one LIGGGHTS process), "
+        f"cases and binary of commit {', '.join(commits)}; "
+        f"`benchmarks/ensemble.py run {study.name} --case {case}`.*"
+    )
 
 
 def dump_json(sums: list[SettingSummary], path: Path) -> None:

@@ -1,4 +1,5 @@
 """Run the pending members of a study one at a time: resumable, logged, one runner per study."""
+
 from __future__ import annotations
 
 import json
@@ -12,10 +13,21 @@ from datetime import datetime, timezone
 from pathlib import Path
 from typing import Callable
 
-from .config import REPO, Member, Study
-from .member import (RESULT_FILES, Frozen, command, overlaps, parse_run_log, read_result,
-                     rotation_progress, run_liggghts, sha256, summary, write_segregation_csv,
-                     write_thermo_csv)
+from .config import Member, Study
+from .member import (
+    RESULT_FILES,
+    Frozen,
+    command,
+    overlaps,
+    parse_run_log,
+    read_result,
+    rotation_progress,
+    run_liggghts,
+    sha256,
+    summary,
+    write_segregation_csv,
+    write_thermo_csv,
+)
 
 
 class StudyError(RuntimeError):
@@ -24,8 +36,8 @@ class StudyError(RuntimeError):
 
 @dataclass
 class Paths:
-    runs: Path            # runs/ensemble/<study>
-    results: Path         # benchmarks/results/ensemble/<study>
+    runs: Path  # runs/ensemble/<study>
+    results: Path  # benchmarks/results/ensemble/<study>
 
     def rundir(self, m: Member) -> Path:
         return self.runs / m.name
@@ -48,23 +60,39 @@ class Log:
                 fh.write(line + "\n")
 
 
-def resolve_frozen(study: Study, case: str, frozen_root: Path, binary: Path | None = None,
-                   casedir: Path | None = None) -> Frozen:
+def resolve_frozen(
+    study: Study,
+    case: str,
+    frozen_root: Path,
+    binary: Path | None = None,
+    casedir: Path | None = None,
+) -> Frozen:
     """The frozen tree <root>/study-<sha>/cases and binary <root>/bin/liggghts-<sha> of the
     study's case, or explicit --binary/--casedir (then the commit is that tree's HEAD)."""
     if binary or casedir:
         if not (binary and casedir):
             raise StudyError("--binary and --casedir go together (a binary with its case files)")
-        head = subprocess.run(["git", "-C", str(casedir), "rev-parse", "--short=7", "HEAD"],
-                              capture_output=True, text=True).stdout.strip() or "unknown"
-        dirty = subprocess.run(["git", "-C", str(casedir), "status", "--porcelain", "--", "."],
-                               capture_output=True, text=True).stdout.strip()
+        head = (
+            subprocess.run(
+                ["git", "-C", str(casedir), "rev-parse", "--short=7", "HEAD"],
+                capture_output=True,
+                text=True,
+            ).stdout.strip()
+            or "unknown"
+        )
+        dirty = subprocess.run(
+            ["git", "-C", str(casedir), "status", "--porcelain", "--", "."],
+            capture_output=True,
+            text=True,
+        ).stdout.strip()
         commit = head + ("-dirty" if dirty else "")
     else:
         commit = study.frozen.get(case, "")
         if not commit:
-            raise StudyError(f"study {study.name}: no frozen commit for case {case} (frozen.{case} = \"\" "
-                             "in the config; make one with `ensemble.py freeze SHA`)")
+            raise StudyError(
+                f'study {study.name}: no frozen commit for case {case} (frozen.{case} = "" '
+                "in the config; make one with `ensemble.py freeze SHA`)"
+            )
         casedir = frozen_root / f"study-{commit}" / "cases"
         binary = frozen_root / "bin" / f"liggghts-{commit}"
     for p, what in ((binary, "binary"), (casedir / f"drum_{case}.in", "case file")):
@@ -80,16 +108,26 @@ def acquire_lock(runs: Path) -> Path:
         try:
             pid = int(lock.read_text().split()[0])
             os.kill(pid, 0)
-            raise StudyError(f"another runner of this study is active (pid {pid}, {lock}); "
-                             "at most one runs at a time")
+            raise StudyError(
+                f"another runner of this study is active (pid {pid}, {lock}); "
+                "at most one runs at a time"
+            )
         except (ValueError, ProcessLookupError, IndexError):
             pass
     lock.write_text(f"{os.getpid()}\n")
     return lock
 
 
-def _collect(m: Member, study: Study, frozen: Frozen, rundir: Path, resdir: Path,
-             wall: float, cpu: float, cmd: list[str]) -> dict:
+def _collect(
+    m: Member,
+    study: Study,
+    frozen: Frozen,
+    rundir: Path,
+    resdir: Path,
+    wall: float,
+    cpu: float,
+    cmd: list[str],
+) -> dict:
     info = parse_run_log((rundir / "log.liggghts").read_text(errors="replace"))
     resdir.mkdir(parents=True, exist_ok=True)
     seg = write_segregation_csv(rundir, resdir / "S.csv", study.cell)
@@ -97,23 +135,51 @@ def _collect(m: Member, study: Study, frozen: Frozen, rundir: Path, resdir: Path
     ov_mean, ov_max = overlaps(rundir) if m.case == "dry" else (math.nan, math.nan)
     s = m.setting
     kn, dt, t_c = info["kn"]
-    res = {"member": m.name, "study": study.name, "case": m.case, "setting": s.name,
-           "dt_over_tcrit": s.fraction, "kn_factor": s.kn_factor, "seed_index": m.seed_index,
-           "seed_small": m.seeds[0], "seed_large": m.seeds[1], "steps_per_tc": s.steps_per_tc,
-           "kn_seed": s.kn_seed, "kn": kn, "dt": dt, "t_contact": t_c,
-           "check_dt_over_tcrit": info.get("check_dt", math.nan) / info.get("check_t_crit", math.nan),
-           "check_element": info.get("check_element", ""), "check_line": info.get("check_line", ""),
-           "D": study.D, "preset": study.preset, "revolutions": study.revolutions,
-           "N_small": int(info["counts"][1]), "N_large": int(info["counts"][2]),
-           "phi_reached": info.get("phi_reached"), "fill_reached": info.get("fill_reached"),
-           "atoms": info.get("atoms"), "rotation_steps": info.get("rotation_steps"),
-           "rotation_wall_s": info.get("rotation_wall_s"), "loop_wall_s": info["loop_wall_s"],
-           "wall_s": wall, "cpu_s": cpu, **seg, **th,
-           "overlap_mean_rel": ov_mean, "overlap_max_rel": ov_max,
-           "commit": frozen.commit, "binary": str(frozen.binary), "binary_sha256": frozen.binary_sha256,
-           "casedir": str(frozen.casedir), "command": cmd, "host": os.uname().nodename,
-           "finished_utc": datetime.now(timezone.utc).isoformat(timespec="seconds"),
-           "files": {f: sha256(resdir / f) for f in RESULT_FILES}, "status": "complete"}
+    res = {
+        "member": m.name,
+        "study": study.name,
+        "case": m.case,
+        "setting": s.name,
+        "dt_over_tcrit": s.fraction,
+        "kn_factor": s.kn_factor,
+        "seed_index": m.seed_index,
+        "seed_small": m.seeds[0],
+        "seed_large": m.seeds[1],
+        "steps_per_tc": s.steps_per_tc,
+        "kn_seed": s.kn_seed,
+        "kn": kn,
+        "dt": dt,
+        "t_contact": t_c,
+        "check_dt_over_tcrit": info.get("check_dt", math.nan) / info.get("check_t_crit", math.nan),
+        "check_element": info.get("check_element", ""),
+        "check_line": info.get("check_line", ""),
+        "D": study.D,
+        "preset": study.preset,
+        "revolutions": study.revolutions,
+        "N_small": int(info["counts"][1]),
+        "N_large": int(info["counts"][2]),
+        "phi_reached": info.get("phi_reached"),
+        "fill_reached": info.get("fill_reached"),
+        "atoms": info.get("atoms"),
+        "rotation_steps": info.get("rotation_steps"),
+        "rotation_wall_s": info.get("rotation_wall_s"),
+        "loop_wall_s": info["loop_wall_s"],
+        "wall_s": wall,
+        "cpu_s": cpu,
+        **seg,
+        **th,
+        "overlap_mean_rel": ov_mean,
+        "overlap_max_rel": ov_max,
+        "commit": frozen.commit,
+        "binary": str(frozen.binary),
+        "binary_sha256": frozen.binary_sha256,
+        "casedir": str(frozen.casedir),
+        "command": cmd,
+        "host": os.uname().nodename,
+        "finished_utc": datetime.now(timezone.utc).isoformat(timespec="seconds"),
+        "files": {f: sha256(resdir / f) for f in RESULT_FILES},
+        "status": "complete",
+    }
     return res
 
 
@@ -127,8 +193,9 @@ def _json_default(x):
     return float(x) if hasattr(x, "__float__") else str(x)
 
 
-def run_member(m: Member, study: Study, frozen: Frozen, paths: Paths, nice: int, log: Log,
-               tick_s: float = 60.0) -> dict:
+def run_member(
+    m: Member, study: Study, frozen: Frozen, paths: Paths, nice: int, log: Log, tick_s: float = 60.0
+) -> dict:
     rundir, resdir = paths.rundir(m), paths.resdir(m)
     if rundir.exists():
         log(f"{m.name}: removing the run folder of an unfinished attempt ({rundir})")
@@ -144,18 +211,34 @@ def run_member(m: Member, study: Study, frozen: Frozen, paths: Paths, nice: int,
         if rev is None:
             log(f"{m.name}: filling/settling, {elapsed / 60:.1f} min")
             return
-        left = "" if rev <= 0 else f", member ETA {elapsed * (study.revolutions / rev - 1.0) / 60:.0f} min"
-        log(f"{m.name}: rotation {rev:.3f}/{study.revolutions:g} rev (last dump), {elapsed / 60:.1f} min{left}")
+        left = (
+            ""
+            if rev <= 0
+            else f", member ETA {elapsed * (study.revolutions / rev - 1.0) / 60:.0f} min"
+        )
+        log(
+            f"{m.name}: rotation {rev:.3f}/{study.revolutions:g} rev (last dump), {elapsed / 60:.1f} min{left}"
+        )
 
     rc, wall, cpu = run_liggghts(cmd, paths.runs, screen, tick, tick_s)
     if rc < 0:
-        raise StudyError(f"{m.name}: LIGGGHTS killed by signal {-rc}; the runner stops (rerun to resume)")
+        raise StudyError(
+            f"{m.name}: LIGGGHTS killed by signal {-rc}; the runner stops (rerun to resume)"
+        )
     if rc != 0:
         text = screen.read_text(errors="replace")
         err = next((l for l in text.splitlines() if l.startswith("ERROR")), f"exit status {rc}")
         resdir.mkdir(parents=True, exist_ok=True)
-        res = {"member": m.name, "status": "failed", "error": err[:300], "command": cmd,
-               "commit": frozen.commit, "binary_sha256": frozen.binary_sha256, "cpu_s": cpu, "wall_s": wall}
+        res = {
+            "member": m.name,
+            "status": "failed",
+            "error": err[:300],
+            "command": cmd,
+            "commit": frozen.commit,
+            "binary_sha256": frozen.binary_sha256,
+            "cpu_s": cpu,
+            "wall_s": wall,
+        }
         write_json_atomic(resdir / "member.json", res)
         return res
     shutil.move(str(screen), rundir / "screen.txt")
@@ -164,8 +247,16 @@ def run_member(m: Member, study: Study, frozen: Frozen, paths: Paths, nice: int,
     return res
 
 
-def run_study(study: Study, members: list[Member], frozen_of: Callable[[str], Frozen], paths: Paths,
-              nice: int, log: Log, after_member: Callable[[], None], tick_s: float = 60.0) -> int:
+def run_study(
+    study: Study,
+    members: list[Member],
+    frozen_of: Callable[[str], Frozen],
+    paths: Paths,
+    nice: int,
+    log: Log,
+    after_member: Callable[[], None],
+    tick_s: float = 60.0,
+) -> int:
     """Run every unfinished member in order; returns the number run now."""
     pending = [m for m in members if read_result(paths.resdir(m)) is None]
     done0 = len(members) - len(pending)
@@ -174,15 +265,19 @@ def run_study(study: Study, members: list[Member], frozen_of: Callable[[str], Fr
     for m in pending:
         frozen = frozen_of(m.case)
         _check_same_build(m, frozen, members, paths)
-        log(f"{m.name}: start (dt = {m.setting.fraction:g} t_crit, k_n x {m.setting.kn_factor:g}, "
-            f"seeds {m.seeds[0]} {m.seeds[1]}, commit {frozen.commit})")
+        log(
+            f"{m.name}: start (dt = {m.setting.fraction:g} t_crit, k_n x {m.setting.kn_factor:g}, "
+            f"seeds {m.seeds[0]} {m.seeds[1]}, commit {frozen.commit})"
+        )
         res = run_member(m, study, frozen, paths, nice, log, tick_s)
         ran += 1
         rate = ran / ((time.monotonic() - t0) / 3600.0)
         left = len(pending) - ran
         eta = f"{left / rate:.1f} h" if left else "0"
         log(f"{m.name}: {summary(res)}")
-        log(f"progress: {done0 + ran}/{len(members)} members finished, {rate:.2f} members/h, ETA {eta}")
+        log(
+            f"progress: {done0 + ran}/{len(members)} members finished, {rate:.2f} members/h, ETA {eta}"
+        )
         after_member()
     return ran
 
@@ -194,6 +289,8 @@ def _check_same_build(m: Member, frozen: Frozen, members: list[Member], paths: P
             continue
         res = read_result(paths.resdir(other))
         if res and res.get("binary_sha256") not in (None, frozen.binary_sha256):
-            raise StudyError(f"{m.name}: finished member {other.name} ran with binary sha256 "
-                             f"{res['binary_sha256'][:12]}..., this run would use {frozen.binary_sha256[:12]}...; "
-                             "an ensemble uses one binary per case (start a new study name instead)")
+            raise StudyError(
+                f"{m.name}: finished member {other.name} ran with binary sha256 "
+                f"{res['binary_sha256'][:12]}..., this run would use {frozen.binary_sha256[:12]}...; "
+                "an ensemble uses one binary per case (start a new study name instead)"
+            )

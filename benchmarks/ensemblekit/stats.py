@@ -15,30 +15,37 @@ and |steady S - steady S_ref| <= SE_ref of the steady S. Two ensembles of the sa
 z ~ |N(0, 1 + SE^2/SE_ref^2)|, z_rms ~ 1.4 on average; z_comb_rms (the difference in its
 combined SE) and drumpost's Welch verdict are reported with it.
 """
+
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass
 
 import numpy as np
+
 from drumpost.ensemble import EnsembleSeries, aggregate_series
 from drumpost.plateau import Plateau, ensemble_plateau
 from drumpost.significance import Estimate, compare
 from drumpost.stages import Stages
 
-REV_TOLERANCE = 1e-3      # revolutions: frames of two settings with the same index must agree
+REV_TOLERANCE = 1e-3  # revolutions: frames of two settings with the same index must agree
 
 
 @dataclass
 class SettingStats:
     series: EnsembleSeries
-    plateau: Plateau | None          # None: fewer than 2 members or too few frames
+    plateau: Plateau | None  # None: fewer than 2 members or too few frames
 
 
 def member_curves(names: list[str], curves: list[np.ndarray]) -> EnsembleSeries:
     """curves[j]: rows (step, revolutions, S) of member j."""
-    return aggregate_series(names, [c[:, 0].astype(np.int64) for c in curves], [c[:, 2] for c in curves],
-                            x=[c[:, 1] for c in curves], x_rtol=REV_TOLERANCE)
+    return aggregate_series(
+        names,
+        [c[:, 0].astype(np.int64) for c in curves],
+        [c[:, 2] for c in curves],
+        x=[c[:, 1] for c in curves],
+        x_rtol=REV_TOLERANCE,
+    )
 
 
 def plateau(series: EnsembleSeries, stages: Stages | None) -> Plateau | None:
@@ -49,6 +56,7 @@ def plateau(series: EnsembleSeries, stages: Stages | None) -> Plateau | None:
 
 def reference_stages(series: EnsembleSeries) -> Stages | None:
     from drumpost.stages import detect_stages
+
     return detect_stages(series.x, series.mean)
 
 
@@ -59,7 +67,7 @@ class Errors:
     d_steady: float
     d_steady_se: float
     welch: str
-    within: str              # "yes" / "no" / "n/a"
+    within: str  # "yes" / "no" / "n/a"
 
 
 def errors_against(s: SettingStats, ref: SettingStats) -> Errors:
@@ -78,14 +86,19 @@ def errors_against(s: SettingStats, ref: SettingStats) -> Errors:
         return Errors(z_rms, zc_rms, math.nan, math.nan, "", "n/a")
     est = s.plateau.estimate if s.plateau else _single(a, ref.plateau)
     c = compare(est, ref.plateau.estimate)
-    within = "n/a" if not math.isfinite(z_rms) else (
-        "yes" if z_rms <= 1.0 and abs(c.difference) <= ref.plateau.estimate.se else "no")
+    within = (
+        "n/a"
+        if not math.isfinite(z_rms)
+        else ("yes" if z_rms <= 1.0 and abs(c.difference) <= ref.plateau.estimate.se else "no")
+    )
     return Errors(z_rms, zc_rms, c.difference, c.se, c.describe("S", "S_ref"), within)
 
 
 def _single(series: EnsembleSeries, ref: Plateau) -> Estimate:
     """One member: its mean over the reference's window, with no SE (exact)."""
-    mask = (series.x >= ref.window.start - REV_TOLERANCE) & (series.x <= ref.window.end + REV_TOLERANCE)
+    mask = (series.x >= ref.window.start - REV_TOLERANCE) & (
+        series.x <= ref.window.end + REV_TOLERANCE
+    )
     return Estimate.exact(float(np.nanmean(series.values[0, mask])))
 
 

@@ -12,6 +12,7 @@ so dt = f t_crit  <=>  steps_per_tc = t_c / (f t_crit)
 
 independent of k_n and m* (e = 0.95: 15.97 steps per contact at f = 0.1).
 """
+
 from __future__ import annotations
 
 import math
@@ -26,7 +27,7 @@ def damping_ratio(restitution: float) -> float:
     if not 0.0 < restitution <= 1.0:
         raise ValueError(f"restitution must be in (0, 1], got {restitution}")
     l = math.log(restitution)
-    return -l / math.sqrt(math.pi ** 2 + l * l)
+    return -l / math.sqrt(math.pi**2 + l * l)
 
 
 def steps_per_contact_time(fraction: float, restitution: float) -> float:
@@ -37,12 +38,19 @@ def steps_per_contact_time(fraction: float, restitution: float) -> float:
     return math.pi / (2.0 * fraction * math.sqrt(1.0 - z * z) * (math.sqrt(1.0 + z * z) - z))
 
 
-def restitution_error_range(fraction: float, restitution: float, phases: int = 41) -> tuple[float, float]:
+def restitution_error_range(
+    fraction: float, restitution: float, phases: int = 41
+) -> tuple[float, float]:
     """(min, max) of e_numerical / e - 1 of one collision over `phases` onset phases, from the
     velocity-Verlet collision of benchmarks/verlet_collision_error.py (docs/stability.md, "Why 0.2")."""
     sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
     from verlet_collision_error import collision
-    ratio = np.array([collision(restitution, fraction, p)[0]
-                      for p in np.linspace(0.0, 1.0, phases, endpoint=False)])
+
+    ratio = np.array(
+        [
+            collision(restitution, fraction, p)[0]
+            for p in np.linspace(0.0, 1.0, phases, endpoint=False)
+        ]
+    )
     e_num = np.sqrt(ratio) / restitution - 1.0
     return float(e_num.min()), float(e_num.max())

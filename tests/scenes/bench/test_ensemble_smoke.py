@@ -6,6 +6,7 @@ cleanly on resume.
 The time step is checked against the closed form written here from docs/stability.md
 (t_crit = 2/omega0 (sqrt(1+zeta^2) - zeta) of the small-small normal spring-dashpot, e = 0.95,
 k_n = 1000 N/m x D / 0.5 m) and against the critical step the C++ check prints."""
+
 from __future__ import annotations
 
 import json
@@ -38,15 +39,33 @@ cell = "auto"
 
 
 def t_crit_small_pair(kn: float) -> float:
-    m = 0.5 * 2500.0 * math.pi / 6.0 * 0.002 ** 3          # m* of two 2 mm glass beads [kg]
-    zeta = -math.log(0.95) / math.sqrt(math.pi ** 2 + math.log(0.95) ** 2)
-    return 2.0 / math.sqrt(kn / m) * (math.sqrt(1.0 + zeta ** 2) - zeta)
+    m = 0.5 * 2500.0 * math.pi / 6.0 * 0.002**3  # m* of two 2 mm glass beads [kg]
+    zeta = -math.log(0.95) / math.sqrt(math.pi**2 + math.log(0.95) ** 2)
+    return 2.0 / math.sqrt(kn / m) * (math.sqrt(1.0 + zeta**2) - zeta)
 
 
 def _command(tmp: Path, *extra: str) -> list[str]:
-    return [sys.executable, str(TOOL), "--config", str(tmp / "studies.toml"), "--runs", str(tmp / "runs"),
-           "--results", str(tmp / "results"), "run", "smoke", "--binary", str(BINARY),
-           "--casedir", str(REPO / "cases"), "--figures", str(tmp / "fig"), "--nice", "0", *extra]
+    return [
+        sys.executable,
+        str(TOOL),
+        "--config",
+        str(tmp / "studies.toml"),
+        "--runs",
+        str(tmp / "runs"),
+        "--results",
+        str(tmp / "results"),
+        "run",
+        "smoke",
+        "--binary",
+        str(BINARY),
+        "--casedir",
+        str(REPO / "cases"),
+        "--figures",
+        str(tmp / "fig"),
+        "--nice",
+        "0",
+        *extra,
+    ]
 
 
 def _run(tmp: Path, *extra: str) -> subprocess.CompletedProcess:
@@ -95,24 +114,31 @@ def _processes_writing_into(folder: Path) -> list[int]:
     pids = []
     for proc in Path("/proc").iterdir():
         try:
-            if proc.name.isdigit() and str(folder) in (proc / "cmdline").read_bytes().decode(errors="replace"):
+            if proc.name.isdigit() and str(folder) in (proc / "cmdline").read_bytes().decode(
+                errors="replace"
+            ):
                 pids.append(int(proc.name))
         except OSError:
             continue
     return pids
 
 
-def test_a_stopped_runner_takes_its_member_along_and_the_member_restarts_cleanly(study: Path) -> None:
+def test_a_stopped_runner_takes_its_member_along_and_the_member_restarts_cleanly(
+    study: Path,
+) -> None:
     keep = study / "results" / "smoke" / "dry_f0.1_k1_s1" / "member.json"
     before = keep.stat().st_mtime_ns
     shutil.rmtree(study / "results" / "smoke" / "dry_f0.3_k1_s1")
     rundir = study / "runs" / "smoke" / "dry_f0.3_k1_s1"
     log = study / "runs" / "smoke" / "ensemble.log"
-    proc = subprocess.Popen(_command(study), stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    proc = subprocess.Popen(
+        _command(study), stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True
+    )
     removing = "dry_f0.3_k1_s1: removing the run folder of an unfinished attempt"
     deadline = time.monotonic() + 120
     while time.monotonic() < deadline and not (
-            log.read_text().count(removing) == 1 and (rundir / "log.liggghts").exists()):
+        log.read_text().count(removing) == 1 and (rundir / "log.liggghts").exists()
+    ):
         time.sleep(0.2)
     proc.send_signal(signal.SIGTERM)
     assert proc.wait(timeout=60) == 1

@@ -14,10 +14,9 @@ A text dump is a sequence of frames; each frame is::
 
 One file may hold one frame or many; ``.gz`` files (or any file starting with the gzip magic
 bytes) are decompressed on the fly. The stream is read in large blocks, a frame body is split
-into lines in one call and parsed by one ``numpy.loadtxt`` call (about 0.13-0.19 s CPU for a
-104,453-particle, 10-column frame on the team machine, gzip 0.21-0.25 s; see
-``benchmarks/bench_drumpost.py``); only when that fails is the body scanned line by line to
-report the exact file line of the problem.
+into lines in one call and parsed by one ``numpy.loadtxt`` call (its speed: ``benchmarks/
+bench_drumpost.py``, docs/postprocessing.md); only when that fails is the body scanned line by
+line to report the exact file line of the problem.
 
 Errors (:class:`~drumpost.errors.DumpFormatError`) name the file and the 1-based line. A last
 frame cut short (fewer lines than announced, a header cut off, a last line with fewer values than

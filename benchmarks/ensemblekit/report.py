@@ -96,12 +96,14 @@ def _row(x: SettingSummary, ref: SettingSummary | None) -> dict:
         "restitution_err_min": e_lo,
         "restitution_err_max": e_hi,
         "z_rms": math.nan,
+        "z_null": math.nan,
         "z_comb_rms": math.nan,
         "dS_steady": math.nan,
         "dS_steady_se": math.nan,
         "welch": "",
         "ke_over_ref": math.nan,
         "within_1se": "n/a",
+        "within_noise": "n/a",
         "commit": m[0]["commit"],
         "binary_sha256": m[0]["binary_sha256"][:12],
     }
@@ -113,17 +115,20 @@ def _row(x: SettingSummary, ref: SettingSummary | None) -> dict:
             dS_steady_se=row["S_steady_se"],
             ke_over_ref=1.0,
             within_1se="reference",
+            within_noise="reference",
         )
     elif ref is not None:
         e = errors_against(x.stats, ref.stats)
         row.update(
             z_rms=e.z_rms,
+            z_null=e.z_null,
             z_comb_rms=e.z_comb_rms,
             dS_steady=e.d_steady,
             dS_steady_se=e.d_steady_se,
             welch=e.welch,
             ke_over_ref=ke / ref.row["ke_mean_J"],
             within_1se=e.within,
+            within_noise=e.within_noise,
         )
     return row
 
@@ -173,8 +178,9 @@ def _write_csv(path: Path, head: list[str], rows: list[list[str]]) -> None:
 def markdown_table(sums: list[SettingSummary]) -> str:
     head = (
         "| dt / t_crit | k_n factor | k_n [N/m] | dt [s] | members | CPU per member [s] | steady S ± SE "
-        "| ΔS_steady ± SE (95 % CI verdict) | z_rms [SE_ref] | z_comb | KE / KE_ref | mean / max overlap / d_small "
-        "| bridges | restitution error of one collision | within 1 SE |"
+        "| ΔS_steady ± SE (95 % CI verdict) | z_rms [SE_ref] (noise z_null) | z_comb | KE / KE_ref "
+        "| mean / max overlap / d_small | bridges | restitution error of one collision "
+        "| within 1 SE | within the noise |"
     )
     lines = [head, "|" + "---|" * (head.count("|") - 1)]
     for s in sums:
@@ -184,9 +190,9 @@ def markdown_table(sums: list[SettingSummary]) -> str:
             f"| {r['dt_over_tcrit']:g} | {r['kn_factor']:g} | {r['kn']:.4g} | {r['dt']:.3g} | {r['members']} | "
             f"{r['cpu_s_mean']:.0f} ± {_se(r['cpu_s_se'], 0)} | {r['S_steady_mean']:.4f} ± {_se(r['S_steady_se'], 4)} | "
             f"{r['dS_steady']:+.4f} ± {_se(r['dS_steady_se'], 4)} {('(' + r['welch'] + ')') if r['welch'] else ''} | "
-            f"{r['z_rms']:.2f} | {r['z_comb_rms']:.2f} | "
+            f"{r['z_rms']:.2f} ({r['z_null']:.2f}) | {r['z_comb_rms']:.2f} | "
             f"{r['ke_over_ref']:.3f} | {ov} | {r['bridges_mean']:.0f} | "
-            f"{100 * r['restitution_err_min']:+.2f} .. {100 * r['restitution_err_max']:+.2f} % | {r['within_1se']} |"
+            f"{100 * r['restitution_err_min']:+.2f} .. {100 * r['restitution_err_max']:+.2f} % | {r['within_1se']} | {r['within_noise']} |"
         )
     return "\n".join(lines)
 
@@ -196,16 +202,23 @@ def _se(v: float, digits: int) -> str:
 
 
 def choice(sums: list[SettingSummary], complete: bool) -> str:
-    """The rule: the cheapest setting within one standard error of the reference."""
-    ok = [s for s in sums if s.row["within_1se"] in ("yes", "reference")]
-    if not ok:
-        return "no setting has a reference to compare with yet"
-    best = min(ok, key=lambda s: s.row["cpu_s_mean"])
+    """The rule (cheapest setting within one SE of the reference) and, next to it, the cheapest
+    setting within the noise of the reference (stats.errors_against)."""
     note = "" if complete else " (among the settings finished so far)"
-    return (
-        f"cheapest setting within one SE of the reference{note}: dt = {best.row['dt_over_tcrit']:g} t_crit, "
-        f"k_n x {best.row['kn_factor']:g} ({best.row['cpu_s_mean']:.0f} CPU s per member)"
-    )
+    out = []
+    for key, what in (
+        ("within_1se", "within one SE of the reference"),
+        ("within_noise", "within the noise of the reference"),
+    ):
+        ok = [s for s in sums if s.row[key] in ("yes", "reference")]
+        if not any(s.row[key] == "reference" for s in ok):
+            return "no reference ensemble yet"
+        best = min(ok, key=lambda s: s.row["cpu_s_mean"])
+        out.append(
+            f"cheapest setting {what}{note}: dt = {best.row['dt_over_tcrit']:g} t_crit, "
+            f"k_n x {best.row['kn_factor']:g} ({best.row['cpu_s_mean']:.0f} CPU s per member)"
+        )
+    return "; ".join(out)
 
 
 def _cpu_model() -> str:

@@ -11,9 +11,12 @@ one output interval to whole steps), so settings are compared frame by frame.
     z(t) = |mean S(t) - mean S_ref(t)| / SE_ref(t),  z_rms = sqrt(mean_t z^2)
 
 Rule of the study: a setting is "within one standard error of the reference" iff z_rms <= 1
-and |steady S - steady S_ref| <= SE_ref of the steady S. Two ensembles of the same setting give
-z ~ |N(0, 1 + SE^2/SE_ref^2)|, z_rms ~ 1.4 on average; z_comb_rms (the difference in its
-combined SE) and drumpost's Welch verdict are reported with it.
+and |steady S - steady S_ref| <= SE_ref of the steady S. An ensemble of the reference setting
+itself has z_rms near z_null = 2 (5 + 5 members, z_null() below: the difference of two means
+carries both errors, and SE_ref is estimated from k_ref - 1 degrees of freedom), so the rule
+rejects almost every setting, correct or not; "within the noise" (z_rms <= z_null and the Welch
+95 % verdict on the steady S "not resolved") and z_comb_rms (the difference in its combined SE)
+are reported with it.
 """
 
 from __future__ import annotations
@@ -60,38 +63,58 @@ def reference_stages(series: EnsembleSeries) -> Stages | None:
     return detect_stages(series.x, series.mean)
 
 
+def z_null(k_ref: int, k: int) -> float:
+    """RMS of z(t) expected when the setting is the reference setting itself (no systematic
+    difference), members independent and normal: z = |d| / SE_ref with d ~ N(0, sigma^2 (1/k +
+    1/k_ref)) and SE_ref^2 = sigma^2 chi^2_(k_ref-1) / ((k_ref - 1) k_ref), so
+    E[z^2] = (1 + k_ref/k) (k_ref - 1)/(k_ref - 3)  (E[1/chi^2_nu] = 1/(nu - 2)); 4 for k = k_ref = 5.
+    Correlation between frames changes the spread of z_rms, not E[z_rms^2]."""
+    if k_ref <= 3 or k < 1:
+        return math.nan
+    return math.sqrt((1.0 + k_ref / k) * (k_ref - 1.0) / (k_ref - 3.0))
+
+
 @dataclass
 class Errors:
     z_rms: float
     z_comb_rms: float
+    z_null: float  # z_rms of an identical setting (noise level), z_null()
     d_steady: float
     d_steady_se: float
     welch: str
-    within: str  # "yes" / "no" / "n/a"
+    within: str  # the rule: "yes" / "no" / "n/a"
+    within_noise: str  # z_rms <= z_null and the Welch verdict "not resolved"
 
 
 def errors_against(s: SettingStats, ref: SettingStats) -> Errors:
+    """z(t) over the output times after the start (at t = 0 the divider fixes S ~ 0.5 in every
+    member, and SE_ref ~ 0 there), the steady-S difference and the verdicts."""
     a, r = s.series, ref.series
     n = min(a.x.size, r.x.size)
     if n == 0 or np.max(np.abs(a.x[:n] - r.x[:n])) > REV_TOLERANCE:
         raise ValueError("setting and reference frames are not at the same revolutions")
-    ok = np.isfinite(a.mean[:n]) & np.isfinite(r.se[:n]) & (r.se[:n] > 0)
+    ok = (
+        np.isfinite(a.mean[:n]) & np.isfinite(r.se[:n]) & (r.se[:n] > 0) & (r.x[:n] > REV_TOLERANCE)
+    )
     with np.errstate(invalid="ignore", divide="ignore"):
         diff = np.abs(a.mean[:n] - r.mean[:n])
         z = diff / r.se[:n]
         zc = diff / np.sqrt(r.se[:n] ** 2 + np.where(np.isfinite(a.se[:n]), a.se[:n], 0.0) ** 2)
     z_rms = float(np.sqrt(np.mean(z[ok] ** 2))) if ok.any() else math.nan
     zc_rms = float(np.sqrt(np.mean(zc[ok] ** 2))) if ok.any() else math.nan
+    zn = z_null(len(r.members), len(a.members))
     if ref.plateau is None:
-        return Errors(z_rms, zc_rms, math.nan, math.nan, "", "n/a")
+        return Errors(z_rms, zc_rms, zn, math.nan, math.nan, "", "n/a", "n/a")
     est = s.plateau.estimate if s.plateau else _single(a, ref.plateau)
     c = compare(est, ref.plateau.estimate)
-    within = (
-        "n/a"
-        if not math.isfinite(z_rms)
-        else ("yes" if z_rms <= 1.0 and abs(c.difference) <= ref.plateau.estimate.se else "no")
-    )
-    return Errors(z_rms, zc_rms, c.difference, c.se, c.describe("S", "S_ref"), within)
+    if not math.isfinite(z_rms):
+        within = noise = "n/a"
+    else:
+        within = "yes" if z_rms <= 1.0 and abs(c.difference) <= ref.plateau.estimate.se else "no"
+        noise = (
+            "n/a" if not math.isfinite(zn) else ("yes" if z_rms <= zn and not c.resolved else "no")
+        )
+    return Errors(z_rms, zc_rms, zn, c.difference, c.se, c.describe("S", "S_ref"), within, noise)
 
 
 def _single(series: EnsembleSeries, ref: Plateau) -> Estimate:

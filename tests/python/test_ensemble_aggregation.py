@@ -105,3 +105,16 @@ def test_rule_picks_the_cheapest_setting_within_one_standard_error(results: Path
     sums = report.summarize(_study(), results, "dry")
     text = report.choice(sums, complete=True)
     assert "dt = 0.2 t_crit" in text and "151 CPU s" in text
+
+
+def test_noise_level_of_z_is_that_of_two_ensembles_of_one_setting() -> None:
+    """z_null against a Monte Carlo of two independent normal ensembles (5 and 5, 3 and 7)."""
+    from ensemblekit.stats import z_null
+
+    rng = np.random.default_rng(7)
+    for k_ref, k in ((5, 5), (7, 3)):
+        a = rng.normal(size=(20000, k_ref))
+        b = rng.normal(size=(20000, k))
+        z2 = (a.mean(1) - b.mean(1)) ** 2 / (a.var(1, ddof=1) / k_ref)
+        assert math.sqrt(z2.mean()) == pytest.approx(z_null(k_ref, k), rel=0.05)
+    assert math.isnan(z_null(3, 5))

@@ -32,7 +32,7 @@ preset = "test"
 D = {D}
 revolutions = {REVS}
 cases = ["dry"]
-settings = [[0.1, 1.0], [0.3, 1.0]]
+settings = [[0.2, 1.0], [0.3, 1.0]]
 seeds = 1
 cell = "auto"
 """
@@ -91,7 +91,7 @@ def _member(tmp: Path, name: str) -> dict:
 def test_members_run_at_the_requested_fraction_of_the_critical_step(study: Path) -> None:
     kn = 1000.0 * D / 0.5
     period = 60.0 * math.sqrt(D / 0.5)
-    for f in (0.1, 0.3):
+    for f in (0.2, 0.3):
         r = _member(study, f"dry_f{f:g}_k1_s1")
         assert r["status"] == "complete"
         assert r["kn"] == pytest.approx(kn, rel=1e-9)
@@ -106,7 +106,7 @@ def test_members_run_at_the_requested_fraction_of_the_critical_step(study: Path)
 
 def test_aggregates_list_every_setting_with_the_reference_first(study: Path) -> None:
     lines = (study / "results" / "smoke" / "dry_settings.csv").read_text().splitlines()
-    assert [l.split(",")[1] for l in lines[1:]] == ["f0.1_k1", "f0.3_k1"]
+    assert [l.split(",")[1] for l in lines[1:]] == ["f0.2_k1", "f0.3_k1"]
     assert (study / "fig" / "ensemble_smoke_dry.png").stat().st_size > 10_000
 
 
@@ -126,7 +126,7 @@ def _processes_writing_into(folder: Path) -> list[int]:
 def test_a_stopped_runner_takes_its_member_along_and_the_member_restarts_cleanly(
     study: Path,
 ) -> None:
-    keep = study / "results" / "smoke" / "dry_f0.1_k1_s1" / "member.json"
+    keep = study / "results" / "smoke" / "dry_f0.2_k1_s1" / "member.json"
     before = keep.stat().st_mtime_ns
     shutil.rmtree(study / "results" / "smoke" / "dry_f0.3_k1_s1")
     rundir = study / "runs" / "smoke" / "dry_f0.3_k1_s1"

@@ -177,28 +177,47 @@ def _write_csv(path: Path, head: list[str], rows: list[list[str]]) -> None:
 
 def markdown_table(sums: list[SettingSummary]) -> str:
     head = (
-        "| dt / t_crit | k_n factor | k_n [N/m] | dt [s] | members | CPU per member [s] | steady S ± SE "
-        "| ΔS_steady ± SE (95 % CI verdict) | z_rms [SE_ref] (noise z_null) | z_comb | KE / KE_ref "
-        "| mean / max overlap / d_small | bridges | restitution error of one collision "
-        "| within 1 SE | within the noise |"
+        "| dt / t_crit | k_n factor | k_n [N/m] | dt [s] | members | CPU per member [s] "
+        "| steady S ± SE | ΔS_steady ± SE (95 % CI verdict) | z_rms [SE_ref] (noise z_null) "
+        "| z_comb | KE / KE_ref | mean / max overlap / d_small | bridges "
+        "| restitution error of one collision | within 1 SE | within the noise |"
     )
     lines = [head, "|" + "---|" * (head.count("|") - 1)]
     for s in sums:
         r = s.row
-        ov = f"{r['overlap_mean_rel']:.2e} / {r['overlap_max_rel']:.2e}" if s.case == "dry" else "-"
-        lines.append(
-            f"| {r['dt_over_tcrit']:g} | {r['kn_factor']:g} | {r['kn']:.4g} | {r['dt']:.3g} | {r['members']} | "
-            f"{r['cpu_s_mean']:.0f} ± {_se(r['cpu_s_se'], 0)} | {r['S_steady_mean']:.4f} ± {_se(r['S_steady_se'], 4)} | "
-            f"{r['dS_steady']:+.4f} ± {_se(r['dS_steady_se'], 4)} {('(' + r['welch'] + ')') if r['welch'] else ''} | "
-            f"{r['z_rms']:.2f} ({r['z_null']:.2f}) | {r['z_comb_rms']:.2f} | "
-            f"{r['ke_over_ref']:.3f} | {ov} | {r['bridges_mean']:.0f} | "
-            f"{100 * r['restitution_err_min']:+.2f} .. {100 * r['restitution_err_max']:+.2f} % | {r['within_1se']} | {r['within_noise']} |"
+        ref = r["within_1se"] == "reference"
+        ov = (
+            f"{_n(r['overlap_mean_rel'], '.2e')} / {_n(r['overlap_max_rel'], '.2e')}"
+            if s.case == "dry"
+            else "-"
         )
+        welch = f" ({r['welch']})" if r["welch"] else ""
+        z = "-" if ref else f"{_n(r['z_rms'], '.2f')} ({_n(r['z_null'], '.2f')})"
+        cells = [
+            f"{r['dt_over_tcrit']:g}",
+            f"{r['kn_factor']:g}",
+            f"{r['kn']:.4g}",
+            f"{r['dt']:.3g}",
+            str(r["members"]),
+            f"{_n(r['cpu_s_mean'], '.0f')} ± {_n(r['cpu_s_se'], '.0f')}",
+            f"{_n(r['S_steady_mean'], '.4f')} ± {_n(r['S_steady_se'], '.4f')}",
+            "-" if ref else f"{_n(r['dS_steady'], '+.4f')} ± {_n(r['dS_steady_se'], '.4f')}{welch}",
+            z,
+            "-" if ref else _n(r["z_comb_rms"], ".2f"),
+            _n(r["ke_over_ref"], ".3f"),
+            ov,
+            f"{r['bridges_mean']:.0f}",
+            f"{100 * r['restitution_err_min']:+.2f} .. {100 * r['restitution_err_max']:+.2f} %",
+            r["within_1se"],
+            r["within_noise"],
+        ]
+        lines.append("| " + " | ".join(cells) + " |")
     return "\n".join(lines)
 
 
-def _se(v: float, digits: int) -> str:
-    return f"{v:.{digits}f}" if np.isfinite(v) else "n/a"
+def _n(v: float, spec: str) -> str:
+    """A number, or n/a when it is not defined (one member, no reference ensemble)."""
+    return format(v, spec) if np.isfinite(v) else "n/a"
 
 
 def choice(sums: list[SettingSummary], complete: bool) -> str:

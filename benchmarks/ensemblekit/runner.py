@@ -278,7 +278,10 @@ def run_study(
         log(
             f"progress: {done0 + ran}/{len(members)} members finished, {rate:.2f} members/h, ETA {eta}"
         )
-        after_member()
+        try:
+            after_member()
+        except Exception as e:  # noqa: BLE001 - a report failure must not stop the study
+            log(f"WARNING: aggregates not rewritten after {m.name}: {type(e).__name__}: {e}")
     return ran
 
 

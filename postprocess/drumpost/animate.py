@@ -8,12 +8,12 @@ from typing import Optional, Sequence
 from matplotlib import animation
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
-from tqdm import tqdm
 
 from .errors import OptionError, PathLike
 from .geometry import DrumGeometry
 from .particles import GEOMETRY_COLUMNS, iter_particle_frames
 from .plots import draw_drum, draw_particles
+from .progress import Progress
 from .runinfo import TimeAxis
 from .segregation import segregation_of_frame
 from .species import SpeciesSpec
@@ -57,7 +57,7 @@ def make_animation(
     FigureCanvasAgg(fig)
     ax = fig.subplots()
     count = 0
-    bar = tqdm(desc=f"animation {out.name}", unit="frame", disable=not progress)
+    bar = Progress(None, f"animation {out.name}", "frames", enabled=progress)
     with writer.saving(fig, str(out), dpi=dpi):
         for k, fr in enumerate(iter_particle_frames(paths, columns=GEOMETRY_COLUMNS)):
             if k % every:

@@ -122,6 +122,7 @@ def particle_frame_from_text(tf: TextFrame) -> ParticleFrame:
         bad = int(np.argmax(~(radius > 0)))
         line = tf.header_line + 1 + bad if tf.header_line else None
         raise DumpFormatError(f"radius must be > 0, found {radius[bad]!r}", tf.path, line)
+    _check_finite(pos, ids, tf)
     return ParticleFrame(
         step=tf.step,
         time=tf.time,
@@ -134,6 +135,23 @@ def particle_frame_from_text(tf: TextFrame) -> ParticleFrame:
         source=tf.path,
         header_line=tf.header_line,
         columns=list(tf.columns),
+    )
+
+
+def _check_finite(pos: np.ndarray, ids: Optional[np.ndarray], tf: TextFrame) -> None:
+    """Positions must be numbers: a NaN (a run that blew up) is named with file, frame and line."""
+    bad = ~np.all(np.isfinite(pos), axis=1)
+    if not bad.any():
+        return
+    k = int(np.argmax(bad))
+    line = tf.header_line + 1 + k if tf.header_line else None
+    who = f"particle id {int(ids[k])}" if ids is not None else f"particle {k + 1}"
+    raise DumpFormatError(
+        f"{int(bad.sum())} of {tf.n} particles have NaN or infinite positions in the frame at "
+        f"step {tf.step} (first: {who}, position {pos[k].tolist()}): the run became unstable "
+        "before this frame",
+        tf.path,
+        line,
     )
 
 

@@ -18,11 +18,11 @@ from typing import Dict, List, Optional, Sequence, Tuple
 import numpy as np
 
 from .animate import make_animation
-from .errors import DrumpostError, OutputExistsError
+from .errors import DrumpostError
 from .forces import bridge_chains, build_networks, network_stats
 from .frames import first_frame, load_particle_frames
 from .geometry import DrumGeometry
-from .outputs import check_writable, write_csv
+from .outputs import check_writable, staged_folder, write_csv
 from .pairs import PairFrame, PairLayout, history_names_for, iter_pair_frames
 from .particles import ParticleFrame
 from .pattern import classify_pattern
@@ -36,7 +36,8 @@ from .plots import (
     snapshot_grid_figure,
 )
 from .runfolder import RunFolder
-from .runinfo import LogInfo, TimeAxis, parse_log
+from .runinfo import LogInfo, TimeAxis
+from .runmeta import output_schedule, resolve_radius, run_log
 from .segregation import auto_cell, random_mix_reference, segregation_of_frame
 from .series import CSV_COLUMNS, Series, segregation_series
 from .species import SpeciesSpec
@@ -65,7 +66,10 @@ PAPER_TIMES = (120.0, 260.0, 340.0, 360.0)
 class ReportOptions:
     species: SpeciesSpec = field(default_factory=SpeciesSpec)
     geometry: DrumGeometry = field(default_factory=DrumGeometry)
-    radius_from_log: bool = False  # take each run's drum radius from its log when it has one
+    # True: each run's drum radius from its log or run.params, else inferred from its particles
+    # (with a warning); False: geometry.radius
+    radius_from_log: bool = True
+    radius_source: str = ""  # set per run: where its radius comes from
     cell: Optional[float] = 0.02  # None: drum diameter / 25 per run (the paper's ratio)
     origin: Tuple[float, float] = (0.0, 0.0)
     dt: Optional[float] = None
@@ -125,30 +129,41 @@ class _RunResult:
     problems: List[str] = field(default_factory=list)
     time_source: str = ""
     radius: float = 0.0
+    radius_source: str = ""
     cell: float = 0.0
     geometry: Optional[DrumGeometry] = None
     panels: List[tuple] = field(default_factory=list)  # (frame, title) of the snapshots
     random_floor: Optional[Tuple[float, float]] = None
 
 
-def _prepare(run: RunFolder, o: ReportOptions) -> Tuple[LogInfo, TimeAxis, ReportOptions]:
-    """The run's log, time axis and options with its drum radius and cell resolved."""
-    log = parse_log(run.log)
+def _prepare(run: RunFolder, o: ReportOptions):
+    """The run's log (completed from run.params), time axis, output schedule and the options
+    with its drum radius and cell resolved."""
+    log, params = run_log(run.log, run.root)
     ta = TimeAxis.build(o.dt, o.rpm, o.start_step, log)
-    if o.radius_from_log and log.drum_diameter:
-        o = replace(o, geometry=replace(o.geometry, radius=log.drum_diameter / 2))
+    explicit = None if o.radius_from_log else o.geometry.radius
+    radius, source = resolve_radius(explicit, log, params, run.particles, o.geometry)
+    o = replace(o, geometry=replace(o.geometry, radius=radius), radius_source=source)
     if o.cell is None:
         o = replace(o, cell=auto_cell(o.geometry, first_frame(run.particles)))
-    return log, ta, o
+    return log, ta, output_schedule(log, params, run.particles, run.root), o
 
 
 def _segregation(
-    run: RunFolder, out: Path, o: ReportOptions, ta: TimeAxis, force: bool
+    run: RunFolder, out: Path, o: ReportOptions, ta: TimeAxis, schedule, force: bool
 ) -> _RunResult:
     """S(t) of the run, its CSV and stages; the result record the other parts add to."""
     L = run.label
     series = segregation_series(
-        run.particles, L, o.species, o.geometry, o.cell, o.origin, ta, progress=o.progress
+        run.particles,
+        L,
+        o.species,
+        o.geometry,
+        o.cell,
+        o.origin,
+        ta,
+        progress=o.progress,
+        schedule=schedule,
     )
     write_csv(out / f"segregation_{L}.csv", series.rows, CSV_COLUMNS, force)
     x, _ = series.x()
@@ -160,6 +175,7 @@ def _segregation(
         + (f", {ta.rpm:g} rpm" if ta.rpm else ", rotation rate unknown"),
     )
     res.radius = o.geometry.radius
+    res.radius_source = o.radius_source
     res.cell = o.cell
     res.geometry = o.geometry
     if 2 * o.geometry.radius / o.cell < 10:
@@ -296,8 +312,8 @@ def _pair_frame(
 
 
 def _run_one(run: RunFolder, out: Path, o: ReportOptions, force: bool) -> _RunResult:
-    log, ta, o = _prepare(run, o)
-    res = _segregation(run, out, o, ta, force)
+    log, ta, schedule, o = _prepare(run, o)
+    res = _segregation(run, out, o, ta, schedule, force)
     snaps = _pick_snapshots(res.series, o.times)
     last_step = int(res.series.rows[-1]["step"])
     pair_frame = _pair_frame(res, run, log, o)
@@ -418,17 +434,21 @@ def make_report(
     options: Optional[ReportOptions] = None,
     force: bool = False,
 ) -> Path:
-    """Write the report folder; returns the path of summary.md."""
+    """Write the report folder; returns the path of summary.md. The report is written into a
+    temporary folder beside ``out`` and moved into place at the end: a failed report leaves
+    nothing, and ``force`` replaces a previous report folder as a whole."""
     options = options or ReportOptions()
     out = Path(out)
-    if out.exists() and any(out.iterdir()) and not force:
-        raise OutputExistsError(
-            f"report folder {out} exists and is not empty; not overwriting (use --force)"
-        )
-    out.mkdir(parents=True, exist_ok=True)
     labels = [r.label for r in runs]
     if len(set(labels)) != len(labels):
         raise DrumpostError(f"run labels must differ, got {labels}; use --labels")
+    with staged_folder(out, force, "summary.md") as tmp:
+        _write_report(runs, tmp, options)
+    return out / "summary.md"
+
+
+def _write_report(runs: Sequence[RunFolder], out: Path, options: ReportOptions) -> None:
+    force = False  # a fresh folder
     results = [_run_one(r, out, options, force) for r in runs]
     figs = [_segregation_overlay(results, out, options, force)]
     figs += _snapshot_grid(results, out, options, force)
@@ -441,4 +461,4 @@ def make_report(
         ["check", "run", "result", "value", "criterion"],
         force,
     )
-    return write_summary(out, results, figs, checks, fstats, pats, options, force)
+    write_summary(out, results, figs, checks, fstats, pats, options, force)

@@ -17,7 +17,7 @@ from __future__ import annotations
 import re
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import List, Optional, Sequence
+from typing import Dict, List, Optional, Sequence
 
 from .errors import DrumpostError, PathLike
 
@@ -35,9 +35,23 @@ def natural_sorted(paths: Sequence[PathLike]) -> List[Path]:
     return sorted((Path(p) for p in paths), key=_natural_key)
 
 
+def _one_kind(files: List[Path], where: Path, what: str) -> List[Path]:
+    """Refuse a mix of gzip and plain dumps: one run writes one kind, so a mix holds files of
+    two runs (or two outputs of one run that would both be read)."""
+    gz = [p for p in files if p.name.lower().endswith(".gz")]
+    if gz and len(gz) != len(files):
+        plain = [p for p in files if not p.name.lower().endswith(".gz")]
+        raise DrumpostError(
+            f"{where} holds both gzip and plain {what} dumps ({plain[0].name}, {gz[0].name}, "
+            f"...: {len(plain)} plain, {len(gz)} gzip); a run writes one kind: move the other "
+            "kind out of the folder"
+        )
+    return natural_sorted(files)
+
+
 def _find(root: Path, stem: str, pattern: Optional[str]) -> List[Path]:
     if pattern:
-        return natural_sorted(p for p in root.glob(pattern) if p.is_file())
+        return _one_kind([p for p in root.glob(pattern) if p.is_file()], root, stem)
     for sub in _SUBDIRS:
         d = root / sub
         if not d.is_dir():
@@ -45,7 +59,7 @@ def _find(root: Path, stem: str, pattern: Optional[str]) -> List[Path]:
         cands = [p for p in d.glob(stem + "*") if p.is_file()]
         text = [p for p in cands if _TEXT_EXT.search(p.name)]
         if text:
-            return natural_sorted(text)
+            return _one_kind(text, d, stem)
         vtu = [p for p in cands if p.name.lower().endswith(".vtu")]
         if vtu:
             return natural_sorted(vtu)
@@ -60,6 +74,7 @@ class RunFolder:
     pairs: List[Path] = field(default_factory=list)
     bridges: List[Path] = field(default_factory=list)
     log: Optional[Path] = None
+    params: Dict[str, str] = field(default_factory=dict)  # run.params, {} if absent
 
 
 def discover_run(
@@ -69,8 +84,10 @@ def discover_run(
     pairs: Optional[str] = None,
     bridges: Optional[str] = None,
     log: Optional[str] = None,
+    particles_hint: str = "pass --particles GLOB",
 ) -> RunFolder:
-    """Find the files of a run folder; patterns are globs relative to the folder."""
+    """Find the files of a run folder; patterns are globs relative to the folder.
+    ``particles_hint``: what the calling command offers when no particle dump is found."""
     root = Path(root)
     if not root.is_dir():
         raise DrumpostError(f"run folder {root} does not exist or is not a directory")
@@ -91,7 +108,9 @@ def discover_run(
     if not run.particles:
         where = particles or "dump/particles*, post/particles*, particles*"
         raise DrumpostError(
-            f"no particle dumps found in run folder {root} (looked for {where}); "
-            "pass --particles GLOB"
+            f"no particle dumps found in run folder {root} (looked for {where}); " + particles_hint
         )
+    from .runmeta import read_params
+
+    run.params = read_params(root)
     return run

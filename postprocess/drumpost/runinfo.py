@@ -22,11 +22,12 @@ drum radius from that line when ``--radius`` is not given.
 
 from __future__ import annotations
 
-import gzip
+import fnmatch
 import re
+import zlib
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Dict, List, Optional
+from typing import Dict, List, Optional, Tuple
 
 import numpy as np
 
@@ -40,6 +41,9 @@ _PERIOD_RE = re.compile(r"^\s*fix\s+\S+\s+\S+\s+move/mesh\b.*\brotate\b.*\bperio
 _DRUM_RE = re.compile(r"^drum: D = " + _NUM + r" m\b")
 _PAIRSTYLE_RE = re.compile(r"^\s*pair_style\s+gran\s+(.*)$")
 _PGL_RE = re.compile(r"^\s*compute\s+(\S+)\s+\S+\s+pair/gran/local\b(.*)$")
+_DUMP_RE = re.compile(r"^\s*dump\s+(\S+)\s+\S+\s+\S+\s+(\d+)\s+(\S+)")
+_RESUMED_RE = re.compile(r"^drum: resumed at step (\d+)(?: of (\d+))?")
+_NEWRUN_RE = re.compile(r"^drum: new run in .*?(\d+) rotation steps")
 _TIME_NAMES = ("time", "v_time", "v_t", "v_simtime", "simtime")
 
 
@@ -52,6 +56,20 @@ class LogInfo:
     pair_computes: Dict[str, List[str]] = field(default_factory=dict)
     pair_models: Dict[str, str] = field(default_factory=dict)  # pair_style gran keyword -> model
     thermo: Dict[str, np.ndarray] = field(default_factory=dict)
+    #: dump ID -> (every N steps, file pattern) of the echoed ``dump`` commands
+    dumps: Dict[str, Tuple[int, str]] = field(default_factory=dict)
+    #: steps at which appended segments resumed the run ("drum: resumed at step N" lines)
+    resumed_at: List[int] = field(default_factory=list)
+    #: the rotation's planned length in steps, when the cases print it
+    n_rot: Optional[int] = None
+
+    def dump_every(self, path: PathLike) -> Optional[Tuple[str, int]]:
+        """(dump ID, every N steps) of the dump command writing ``path`` (by file pattern)."""
+        name = Path(path).name
+        for did, (every, pattern) in self.dumps.items():
+            if fnmatch.fnmatch(name, Path(pattern).name):
+                return did, every
+        return None
 
     @property
     def rpm(self) -> Optional[float]:
@@ -94,27 +112,38 @@ def _parse_thermo(lines: List[str]) -> Dict[str, np.ndarray]:
         i += 1
     if not blocks:
         return {}
+    return _merge_blocks(blocks)
 
-    # keep the last chain of runs with non-decreasing steps: a reset_timestep (the cases reset
-    # to 0 when the rotation starts) starts a new chain, and the dumps belong to the last one
-    def first_step(block) -> float:
-        return float(block[1][0, block[0].index("Step")])
 
-    def last_step(block) -> float:
-        return float(block[1][-1, block[0].index("Step")])
+def _merge_blocks(blocks: List[tuple]) -> Dict[str, np.ndarray]:
+    """One series of thermo rows: a block starting at step s replaces the earlier rows at steps
+    >= s. That keeps the last chain after a reset_timestep (the cases reset to 0 when the
+    rotation starts; the dumps belong to the rotation), lets the later of two runs win at their
+    common boundary step, and lets a resumed segment ("drum: resumed at step N") replace the rows
+    its killed predecessor wrote after step N."""
+    kept: List[tuple] = []
+    for names, rows in blocks:
+        s0 = rows[0, names.index("Step")]
+        kept = [(n, r[r[:, n.index("Step")] < s0]) for n, r in kept]
+        kept = [(n, r) for n, r in kept if r.size]
+        kept.append((names, rows))
+    common = [n for n in kept[-1][0] if all(n in b[0] for b in kept)]
+    return {n: np.concatenate([b[1][:, b[0].index(n)] for b in kept]) for n in common}
 
-    chain = [blocks[-1]]
-    for block in reversed(blocks[:-1]):
-        if last_step(block) > first_step(chain[0]):
-            break
-        chain.insert(0, block)
-    common = [n for n in chain[-1][0] if all(n in b[0] for b in chain)]
-    out = {n: np.concatenate([b[1][:, b[0].index(n)] for b in chain]) for n in common}
-    # consecutive runs repeat the boundary step: keep the last value per step
-    steps = out["Step"]
-    _, keep_rev = np.unique(steps[::-1], return_index=True)
-    keep = np.sort(len(steps) - 1 - keep_rev)
-    return {n: v[keep] for n, v in out.items()}
+
+def _drum_line(info: LogInfo, line: str) -> None:
+    """The cases' ``drum: ...`` print lines: diameter, resumed segments, rotation length."""
+    m = _DRUM_RE.match(line)
+    if m:
+        info.drum_diameter = float(m.group(1))
+    m = _RESUMED_RE.match(line)
+    if m:
+        info.resumed_at.append(int(m.group(1)))
+        if m.group(2):
+            info.n_rot = int(m.group(2))
+    m = _NEWRUN_RE.match(line)
+    if m:
+        info.n_rot = int(m.group(1))
 
 
 def parse_log(path: Optional[PathLike]) -> LogInfo:
@@ -123,11 +152,18 @@ def parse_log(path: Optional[PathLike]) -> LogInfo:
         return LogInfo()
     raw = Path(path).read_bytes()
     if raw[:2] == b"\x1f\x8b":
-        raw = gzip.decompress(raw)
+        raw = zlib.decompressobj(wbits=31).decompress(raw)  # keeps what a cut stream holds
     text = raw.decode("utf-8", "replace").splitlines()
     info = LogInfo(path=str(path))
     for line in text:
         line = line.split("#", 1)[0]
+        if line.startswith("drum: "):
+            _drum_line(info, line)
+            continue
+        m = _DUMP_RE.match(line)
+        if m and "$" not in line:
+            info.dumps[m.group(1)] = (int(m.group(2)), m.group(3))
+            continue
         m = _TIMESTEP_RE.match(line)
         if m:
             info.timestep = float(m.group(1))
@@ -135,10 +171,6 @@ def parse_log(path: Optional[PathLike]) -> LogInfo:
         m = _PERIOD_RE.match(line)
         if m:
             info.rotation_period = float(m.group(1))
-            continue
-        m = _DRUM_RE.match(line)
-        if m:
-            info.drum_diameter = float(m.group(1))
             continue
         m = _PAIRSTYLE_RE.match(line)
         if m and "$" not in line:

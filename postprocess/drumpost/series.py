@@ -7,13 +7,13 @@ from pathlib import Path
 from typing import Dict, List, Optional, Sequence, Tuple
 
 import numpy as np
-from tqdm import tqdm
 
 from .errors import DrumpostError, PathLike
 from .geometry import DrumGeometry
 from .outputs import read_csv
-from .particles import GEOMETRY_COLUMNS, iter_particle_frames
+from .progress import frames_with_progress
 from .runinfo import TimeAxis
+from .runmeta import OutputSchedule
 from .segregation import segregation_of_frame
 from .species import SpeciesSpec
 
@@ -50,27 +50,29 @@ def segregation_series(
     origin: Tuple[float, float] = (0.0, 0.0),
     time_axis: Optional[TimeAxis] = None,
     progress: bool = True,
+    schedule: Optional[OutputSchedule] = None,
 ) -> Series:
-    """Segregation index of every frame of the given dump files, in file order."""
+    """Segregation index of every frame of the given dump files, one row per step.
+
+    ``schedule``: the run's output schedule; a frame off it is an error naming the file."""
     if not paths:
         raise DrumpostError("no particle dump files given")
     ta = time_axis or TimeAxis()
-    out = Series(label=label)
-    seen = set()
-    bar = tqdm(paths, desc=f"S(t) {label}", unit="file", disable=not progress or len(paths) < 2)
-    for p in bar:
-        for fr in iter_particle_frames([p], columns=GEOMETRY_COLUMNS):
-            if fr.step in seen and fr.step >= 0:
-                continue  # restart files repeat the last frame
-            seen.add(fr.step)
-            t = ta.time(fr.step, fr.time)
-            # an empty frame (dump written before the particles exist) has no S: empty field
-            S = segregation_of_frame(fr, species, geometry, cell, origin).index() if fr.n else None
-            out.rows.append(
-                {"step": fr.step, "time": t, "revolutions": ta.revolutions(fr.step, t), "S": S}
-            )
-    out.rows.sort(key=lambda r: r["step"])
-    return out
+    rows: Dict[int, Dict[str, object]] = {}
+    for p, fr in frames_with_progress(paths, f"S(t) {label}", progress):
+        if schedule is not None:
+            schedule.check(fr.step, p, fr.time)
+        t = ta.time(fr.step, fr.time)
+        # an empty frame (dump written before the particles exist) has no S: empty field
+        S = segregation_of_frame(fr, species, geometry, cell, origin).index() if fr.n else None
+        # a step read twice (a resumed run's appended frames): the later one wins
+        rows[fr.step] = {
+            "step": fr.step,
+            "time": t,
+            "revolutions": ta.revolutions(fr.step, t),
+            "S": S,
+        }
+    return Series(label=label, rows=[rows[s] for s in sorted(rows)])
 
 
 def series_from_csv(path: PathLike, label: Optional[str] = None) -> Series:

@@ -43,7 +43,7 @@ def _md_header(results: List, o) -> List[str]:
         f"Runs: {', '.join(r.label for r in results)}. Segregation cells "
         + ", ".join(f"{r.cell * 1e3:.3g} mm ({r.label})" for r in results)
         + f"; species by {o.species.by}{tracked}; drum axis {o.geometry.axis}, inner radius "
-        + ", ".join(f"{r.radius * 1e3:g} mm ({r.label})" for r in results)
+        + ", ".join(f"{r.radius * 1e3:.4g} mm ({r.label}, {r.radius_source})" for r in results)
         + ".",
     ]
 

@@ -3,14 +3,16 @@
 from __future__ import annotations
 
 import argparse
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import List, Optional, Sequence, Tuple
 
-from ..errors import DrumpostError, OptionError
+from ..errors import DrumpostError, OptionError, PathLike
 from ..geometry import DrumGeometry
 from ..pairs import PairLayout
-from ..runfolder import discover_run, natural_sorted
-from ..runinfo import TimeAxis, parse_log
+from ..runfolder import RunFolder, discover_run, natural_sorted
+from ..runinfo import LogInfo, TimeAxis
+from ..runmeta import OutputSchedule, output_schedule, read_params, resolve_radius, run_log
 from ..species import SpeciesSpec, parse_type_radius
 
 
@@ -110,7 +112,7 @@ def add_species_geometry(p: argparse.ArgumentParser) -> None:
         default=None,
         metavar="M",
         help="inner drum radius, m (default: from the cases' 'drum: D = ...' log "
-        "line, else 0.25 = the paper's 500 mm drum)",
+        "line or run.params' D, else inferred from the particles, with a warning)",
     )
     g.add_argument(
         "--cell",
@@ -203,12 +205,41 @@ def species(a) -> SpeciesSpec:
     )
 
 
-def geometry(a, log_path: Optional[Path] = None) -> DrumGeometry:
-    radius = a.radius
-    if radius is None:
-        info = parse_log(getattr(a, "log", None) or log_path)
-        radius = info.drum_diameter / 2 if info.drum_diameter else 0.25
-    return DrumGeometry(axis=a.axis, centre=tuple(floats(a.centre, 2, "--centre")), radius=radius)
+@dataclass
+class Context:
+    """A run as a command sees it: files, log (completed from run.params), geometry with the
+    resolved drum radius, time axis and output schedule."""
+
+    run: RunFolder
+    log: LogInfo
+    geometry: DrumGeometry
+    time_axis: TimeAxis
+    schedule: Optional[OutputSchedule]
+
+
+def context(a, run: RunFolder) -> Context:
+    log, params = run_log(getattr(a, "log", None) or run.log, run.root)
+    geo = DrumGeometry(axis=a.axis, centre=tuple(floats(a.centre, 2, "--centre")))
+    radius, _ = resolve_radius(a.radius, log, params, run.particles, geo)
+    return Context(
+        run=run,
+        log=log,
+        geometry=replace(geo, radius=radius),
+        time_axis=TimeAxis.build(a.dt, a.rpm, a.start_step, log),
+        schedule=output_schedule(log, params, run.particles, run.root),
+    )
+
+
+def files_run(paths: Sequence[PathLike], label: str = "run") -> RunFolder:
+    """Dump files given as arguments, as one run: its log is log.liggghts next to them (or one
+    folder up), its run.params the one beside that log."""
+    files = natural_sorted(paths)
+    missing = [f for f in files if not f.exists()]
+    if missing:
+        raise DrumpostError(f"no such file: {missing[0]}")
+    log = log_near(files)
+    root = log.parent if log is not None else files[0].parent
+    return RunFolder(root=root, label=label, particles=files, log=log, params=read_params(root))
 
 
 def origin(a) -> Tuple[float, float]:
@@ -221,10 +252,6 @@ def layout(a) -> Optional[PairLayout]:
     return PairLayout.parse(a.pair_layout, a.history_names)
 
 
-def time_axis(a, log_path: Optional[Path]) -> TimeAxis:
-    return TimeAxis.build(a.dt, a.rpm, a.start_step, parse_log(a.log or log_path))
-
-
 def labels(a, n: int, what: str = "runs") -> Optional[List[str]]:
     """--labels split by commas, checked against the number of runs."""
     if not a.labels:
@@ -235,21 +262,12 @@ def labels(a, n: int, what: str = "runs") -> Optional[List[str]]:
     return out
 
 
-def expand(inputs: Sequence[str]):
-    """Runs as (label, particle files, log): each directory argument is a run folder, all file
-    arguments together are one run labelled 'run'."""
+def expand(inputs: Sequence[str], hint: str) -> List[RunFolder]:
+    """Runs of the DUMP arguments: each directory is a run folder, all file arguments together
+    are one run labelled 'run'. ``hint``: what to do when a folder holds no particle dumps."""
     files = [Path(i) for i in inputs if not Path(i).is_dir()]
-    missing = [f for f in files if not f.exists()]
-    if missing:
-        raise DrumpostError(f"no such file: {missing[0]}")
-    runs = []
-    if files:
-        files = natural_sorted(files)
-        runs.append(("run", files, log_near(files)))
-    for i in inputs:
-        if Path(i).is_dir():
-            r = discover_run(i)
-            runs.append((r.label, r.particles, r.log))
+    runs = [files_run(files)] if files else []
+    runs += [discover_run(i, particles_hint=hint) for i in inputs if Path(i).is_dir()]
     return runs
 
 

@@ -47,3 +47,7 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
         except BrokenPipeError:  # output piped into head & co.
             sys.stderr.close()
             return 0
+        except OSError as exc:  # a folder that cannot be written, a file that cannot be read
+            where = f"{exc.filename}: " if exc.filename else ""
+            print(f"drumpost {args.command}: error: {where}{exc.strerror or exc}", file=sys.stderr)
+            return 2

@@ -5,7 +5,6 @@ from __future__ import annotations
 import argparse
 
 from ..outputs import check_all_writable
-from ..runfolder import natural_sorted
 from . import _common as c
 
 NAME = "animate"
@@ -26,15 +25,15 @@ def add_args(p: argparse.ArgumentParser) -> None:
 def run(a) -> int:
     from ..animate import make_animation
 
-    paths = natural_sorted(a.dumps)
     check_all_writable([a.output], a.force)
-    geo = c.geometry(a, c.log_near(paths))
+    ctx = c.context(a, c.files_run(a.dumps))
+    paths, geo = ctx.run.particles, ctx.geometry
     n = make_animation(
         paths,
         a.output,
         c.species(a),
         geo,
-        c.time_axis(a, c.log_near(paths)),
+        ctx.time_axis,
         fps=a.fps,
         every=a.every,
         dpi=a.dpi,

@@ -8,7 +8,6 @@ from pathlib import Path
 from ..errors import DrumpostError
 from ..outputs import check_all_writable, write_csv
 from ..runfolder import natural_sorted
-from ..runinfo import parse_log
 from . import _common as c
 
 NAME = "forces"
@@ -108,12 +107,15 @@ def run(a) -> int:
 
     paths = natural_sorted(a.pairs)
     check_all_writable([a.contacts_plot, a.bridges_plot, a.stats, a.histogram], a.force)
-    log = parse_log(a.log or c.log_near(paths))
+    run = c.files_run(paths)
+    run.particles = natural_sorted(a.particles) if a.particles else []
+    ctx = c.context(a, run)
+    log = ctx.log
     lay = c.layout(a)
     hist = history_names_for(log.pair_models)
     frame = _pair_frame(paths, lay, log, hist, a.step)
     particles = _particles(a, frame.step)
-    geo, sp = c.geometry(a, c.log_near(paths)), c.species(a)
+    geo, sp = ctx.geometry, c.species(a)
     net = build_networks(frame, particles, geo, a.bridge_column, a.measure)
     if a.bridges:
         bl = list(iter_pair_frames(natural_sorted(a.bridges), lay, log.pair_computes, hist))

@@ -7,7 +7,6 @@ import json
 from pathlib import Path
 
 from ..outputs import check_all_writable
-from ..runfolder import natural_sorted
 from . import _common as c
 
 NAME = "pattern"
@@ -48,12 +47,12 @@ def run(a) -> int:
     from ..frames import pick_frame
     from ..pattern import classify_pattern
 
-    paths = natural_sorted(a.dumps)
-    fr = pick_frame(paths, a.step)
+    ctx = c.context(a, c.files_run(a.dumps))
+    fr = pick_frame(ctx.run.particles, a.step)
     res = classify_pattern(
         fr,
         c.species(a),
-        c.geometry(a, c.log_near(paths)),
+        ctx.geometry,
         n_theta=a.n_theta,
         m_max=a.m_max,
         min_amplitude=a.min_amplitude,

@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from ..geometry import DrumGeometry
 from ..runfolder import discover_run
 from . import _common as c
 
@@ -52,7 +53,9 @@ def run(a) -> int:
     times = [float(t) for t in a.times.split(",")] if a.times else None
     opts = ReportOptions(
         species=c.species(a),
-        geometry=c.geometry(a),
+        geometry=DrumGeometry(
+            axis=a.axis, centre=tuple(c.floats(a.centre, 2, "--centre")), radius=a.radius or 1.0
+        ),
         cell=a.cell,
         radius_from_log=a.radius is None,
         origin=c.origin(a),

@@ -38,23 +38,27 @@ def add_args(p: argparse.ArgumentParser) -> None:
     c.add_common(p)
 
 
+#: what segregation and validate offer when a run folder holds no particle dumps
+FILES_HINT = "give the particle dump files as arguments instead"
+
+
 def _series(a) -> tuple:
-    runs = c.expand(a.dumps)
+    runs = c.expand(a.dumps, FILES_HINT)
     labels = c.labels(a, len(runs))
     series: List[Series] = []
-    for k, (label, paths, log) in enumerate(runs):
-        ta = c.time_axis(a, log)
-        geo = c.geometry(a, log)
+    for k, run in enumerate(runs):
+        ctx = c.context(a, run)
         series.append(
             segregation_series(
-                paths,
-                labels[k] if labels else label,
+                run.particles,
+                labels[k] if labels else run.label,
                 c.species(a),
-                geo,
-                c.cell(a, geo, paths),
+                ctx.geometry,
+                c.cell(a, ctx.geometry, run.particles),
                 c.origin(a),
-                ta,
+                ctx.time_axis,
                 progress=not a.no_progress,
+                schedule=ctx.schedule,
             )
         )
     for spec in a.overlay or []:

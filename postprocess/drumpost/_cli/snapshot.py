@@ -10,7 +10,6 @@ import numpy as np
 
 from ..errors import DrumpostError, OptionError
 from ..outputs import check_all_writable
-from ..runfolder import natural_sorted
 from ..series import segregation_series
 from . import _common as c
 
@@ -33,11 +32,20 @@ def add_args(p: argparse.ArgumentParser) -> None:
     c.add_common(p)
 
 
-def _steps(a, paths, sp, geo, ta) -> List[int]:
+def _steps(a, ctx: c.Context, sp) -> List[int]:
     if a.step:
         return [int(s) for s in a.step.split(",")]
+    paths, geo = ctx.run.particles, ctx.geometry
     s = segregation_series(
-        paths, "run", sp, geo, c.cell(a, geo, paths), c.origin(a), ta, progress=not a.no_progress
+        paths,
+        "run",
+        sp,
+        geo,
+        c.cell(a, geo, paths),
+        c.origin(a),
+        ctx.time_axis,
+        progress=not a.no_progress,
+        schedule=ctx.schedule,
     )
     if not a.time:
         return [int(s.rows[-1]["step"])]
@@ -53,10 +61,9 @@ def run(a) -> int:
     from ..plots import composition_figure, particle_figure
     from ..segregation import segregation_of_frame
 
-    paths = natural_sorted(a.dumps)
-    ta = c.time_axis(a, c.log_near(paths))
-    sp, geo = c.species(a), c.geometry(a, c.log_near(paths))
-    steps = _steps(a, paths, sp, geo, ta)
+    ctx = c.context(a, c.files_run(a.dumps))
+    paths, ta, geo, sp = ctx.run.particles, ctx.time_axis, ctx.geometry, c.species(a)
+    steps = _steps(a, ctx, sp)
     out = Path(a.output)
     frames = load_particle_frames(paths, steps)
     planned = []

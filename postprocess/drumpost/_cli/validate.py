@@ -12,6 +12,7 @@ from ..outputs import check_all_writable
 from ..runfolder import discover_run
 from ..series import Series, segregation_series, series_from_csv
 from . import _common as c
+from .segregation import FILES_HINT
 
 NAME = "validate"
 HELP = "the paper's qualitative findings; compare with references"
@@ -44,9 +45,9 @@ def _runs(a) -> List[Series]:
     for k, item in enumerate(a.runs):
         lab = labels[k] if labels and k < len(labels) else None
         if Path(item).is_dir():
-            run = discover_run(item, label=lab)
-            ta = c.time_axis(a, run.log)
-            geo = c.geometry(a, run.log)
+            run = discover_run(item, label=lab, particles_hint=FILES_HINT)
+            ctx = c.context(a, run)
+            geo = ctx.geometry
             runs.append(
                 segregation_series(
                     run.particles,
@@ -55,8 +56,9 @@ def _runs(a) -> List[Series]:
                     geo,
                     c.cell(a, geo, run.particles),
                     c.origin(a),
-                    ta,
+                    ctx.time_axis,
                     progress=not a.no_progress,
+                    schedule=ctx.schedule,
                 )
             )
         else:

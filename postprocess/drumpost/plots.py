@@ -190,6 +190,36 @@ def composition_figure(
     return fig
 
 
+def _draw_plateau(ax, pl: Dict, col: str) -> None:
+    """Plateau of one curve: the mean over its window (line), the fluctuation band (shaded, for
+    a single run: +/- one standard deviation of the frames) and the confidence interval of the
+    mean (error bar just after the window's end)."""
+    x0, x1 = pl["start"], pl["end"]
+    ax.hlines(pl["mean"], x0, x1, color=col, lw=1.0, alpha=0.9)
+    if pl.get("fluctuation") is not None:
+        f = pl["fluctuation"]
+        ax.fill_between([x0, x1], pl["mean"] - f, pl["mean"] + f, color=col, alpha=0.12, lw=0)
+    xe = x1 + 0.015 * (ax.get_xlim()[1] - ax.get_xlim()[0])
+    err = [[pl["mean"] - pl["low"]], [pl["high"] - pl["mean"]]]
+    ax.errorbar([xe], [pl["mean"]], yerr=err, fmt="D", ms=4, color=col, capsize=4, lw=1.6)
+
+
+def _draw_curve(ax, cur: Dict, col: str, st) -> None:
+    for m in cur.get("members", []):
+        ax.plot(cur["x"], m, "-", lw=0.6, color=col, alpha=0.35)
+    if cur.get("spread") is not None:
+        S, sp = np.asarray(cur["S"], float), np.asarray(cur["spread"], float)
+        ax.fill_between(cur["x"], S - sp, S + sp, color=col, alpha=0.15, lw=0)
+    ax.plot(cur["x"], cur["S"], "-o", ms=3, lw=1.8, color=col, label=cur["label"])
+    if st is not None:
+        ax.axvline(st.x_fast_end, color=col, ls="--", lw=0.9, alpha=0.8)
+        ax.axvline(st.x_steady_start, color=col, ls=":", lw=1.2, alpha=0.8)
+        if cur.get("plateau") is None:
+            ax.axhspan(st.S_steady - st.band, st.S_steady + st.band, color=col, alpha=0.08)
+    if cur.get("plateau") is not None:
+        _draw_plateau(ax, cur["plateau"], col)
+
+
 def segregation_figure(
     curves: Sequence[Dict],
     path: Optional[Path] = None,
@@ -200,18 +230,23 @@ def segregation_figure(
 ):
     """S against revolutions (or time) for one or several runs, optional reference and stages.
 
-    ``curves``: dicts with keys label, x, S. ``stages``: matching list of Stages or None.
+    ``curves``: dicts with keys label, x, S; optional ``members`` (member S arrays on the same
+    x, drawn thin), ``spread`` (per-frame standard deviation across members, shaded
+    S +/- spread) and ``plateau`` (dict mean, low, high, start, end, optional fluctuation: the
+    plateau line, its band and the confidence interval of the mean as an error bar).
+    ``stages``: matching list of Stages or None; a curve without a plateau gets the stage band
+    (plateau +/- tolerance) shaded instead.
     """
     fig = Figure(figsize=(7.0, 4.4))
     ax = fig.subplots()
+    xs = [np.asarray(c["x"], float) for c in curves if len(c["x"])]
+    if xs:
+        lo, hi = min(float(np.nanmin(x)) for x in xs), max(float(np.nanmax(x)) for x in xs)
+        span = hi - lo if hi > lo else 1.0
+        ax.set_xlim(lo - 0.02 * span, hi + 0.06 * span)
     for k, cur in enumerate(curves):
-        col = run_colour(cur["label"], k)
-        ax.plot(cur["x"], cur["S"], "-o", ms=3, lw=1.8, color=col, label=cur["label"])
         st = stages[k] if stages is not None and k < len(stages) else None
-        if st is not None:
-            ax.axvline(st.x_fast_end, color=col, ls="--", lw=0.9, alpha=0.8)
-            ax.axvline(st.x_steady_start, color=col, ls=":", lw=1.2, alpha=0.8)
-            ax.axhspan(st.S_steady - st.band, st.S_steady + st.band, color=col, alpha=0.08)
+        _draw_curve(ax, cur, run_colour(cur["label"], k), st)
     if reference is not None:
         ax.plot(
             reference["x"],
@@ -231,6 +266,8 @@ def segregation_figure(
     if stages is not None and any(s is not None for s in stages):
         ax.plot([], [], "k--", lw=0.9, label="end of fast mixing")
         ax.plot([], [], "k:", lw=1.2, label="start of steady state")
+    if any(c.get("plateau") is not None for c in curves):
+        ax.errorbar([], [], yerr=[], fmt="D", ms=4, color="k", capsize=4, label="plateau, 95 % CI")
     ax.legend(frameon=False)
     fig.tight_layout()
     if path is not None:

@@ -18,10 +18,12 @@ A *group* is one setting (label such as ``dry`` or ``wet``): one run, or an ense
   labels with neither word it is informative. Needs 5 frames in [x1, x2).
 - ``wet < dry`` (a group labelled dry and one labelled wet): the plateau means compared.
 
-Ensembles (>= 2 members): the plateau is :func:`drumpost.plateau.ensemble_plateau` (window: the
-steady stage of the ensemble-mean curve); q and the competition difference are averaged over the
-members with the SE of their spread; each check also states the fraction of members that show the
-finding by the single-run rule (``wet < dry``: the fraction of (wet, dry) member pairs).
+Ensembles (>= 2 members; a member with another output schedule is refused with
+:class:`drumpost.ensemble.ScheduleMismatchError`): the plateau is
+:func:`drumpost.plateau.ensemble_plateau` (window: the steady stage of the ensemble-mean curve);
+q and the competition difference are averaged over the members with the SE of their spread; each
+check also states the fraction of members that show the finding by the single-run rule
+(``wet < dry``: the fraction of (wet, dry) member pairs).
 
 Results: ``pass`` (resolved in the paper's direction), ``FAIL`` (resolved against it, or a
 criterion without uncertainty violated), ``not resolved`` (within the uncertainty, or no
@@ -36,6 +38,7 @@ from typing import Dict, List, Optional, Sequence
 
 import numpy as np
 
+from .ensemble import EnsembleSeries, aggregate_series
 from .errors import DrumpostError
 from .plateau import Plateau, ensemble_plateau, plateau_estimate
 from .series import Series
@@ -115,6 +118,7 @@ class MemberFindings:
     fast: Optional[Comparison] = None
     competition: Optional[Comparison] = None  # competition mean vs plateau mean
     notes: Dict[str, str] = field(default_factory=dict)  # why a value is missing
+    xlabel: str = ""  # what x is: revolutions, time (s) or step
 
 
 @dataclass
@@ -124,6 +128,7 @@ class GroupFindings:
     plateau: Optional[Plateau] = None
     fast_share: Optional[Estimate] = None
     competition: Optional[Estimate] = None  # ensemble mean of the member differences
+    series: Optional[EnsembleSeries] = None  # S(t) across the members (ensembles)
     notes: Dict[str, str] = field(default_factory=dict)
 
     @property
@@ -141,7 +146,7 @@ def _clean(run: Series):
 def _member(run: Series, stages: Optional[Stages], confidence: float) -> MemberFindings:
     x, S = _clean(run)
     st = stages if stages is not None else detect_stages(x, S)
-    m = MemberFindings(run.label, x, S, st)
+    m = MemberFindings(run.label, x, S, st, xlabel=run.x()[1])
     if st is None:
         m.notes["stages"] = f"{S.size} frames with S (>= 5 for the stage rule)"
         return m
@@ -189,8 +194,9 @@ def group_findings(group: Group, confidence: float = CONFIDENCE) -> GroupFinding
         g.plateau = members[0].plateau
         g.fast_share = members[0].fast_share
         return g
+    g.series = _aggregate(group)  # ScheduleMismatchError: not an ensemble, refused
     try:
-        g.plateau = _ensemble_plateau(group)
+        g.plateau = ensemble_plateau(list(g.series.members), g.series.x, g.series.values)
     except DrumpostError as exc:
         g.notes["plateau"] = str(exc)
     shares = [m.fast_share.mean for m in members if m.fast_share is not None]
@@ -202,16 +208,13 @@ def group_findings(group: Group, confidence: float = CONFIDENCE) -> GroupFinding
     return g
 
 
-def _ensemble_plateau(group: Group) -> Plateau:
-    from .ensemble import aggregate_series
-
-    agg = aggregate_series(
+def _aggregate(group: Group) -> EnsembleSeries:
+    return aggregate_series(
         [r.label for r in group.members],
         [r.array("step") for r in group.members],
         [r.array("S") for r in group.members],
         x=[r.x()[0] for r in group.members],
     )
-    return ensemble_plateau(list(agg.members), agg.x, agg.values)
 
 
 # --- checks ------------------------------------------------------------------------------------

@@ -41,6 +41,7 @@ class Plateau:
     estimate: Estimate
     window: PlateauWindow
     members: Dict[str, Estimate]  # per member (ensembles); {} for one run
+    stages: Optional[Stages] = None  # the stages the window comes from
 
 
 def steady_window(x: np.ndarray, stages: Stages) -> Tuple[np.ndarray, PlateauWindow]:
@@ -76,7 +77,7 @@ def plateau_estimate(
     if st is None:
         raise DrumpostError(f"{x.size} frames with S: too few for the stage rule (>= 5)")
     mask, win = steady_window(x, st)
-    return Plateau(time_average(S[mask]), win, {})
+    return Plateau(time_average(S[mask]), win, {}, st)
 
 
 def ensemble_plateau(
@@ -98,4 +99,4 @@ def ensemble_plateau(
         )
     mask, win = steady_window(np.where(full, x, np.nan), st)
     members = {name: time_average(V[j, mask]) for j, name in enumerate(names)}
-    return Plateau(combine_members(list(members.values())), win, members)
+    return Plateau(combine_members(list(members.values())), win, members, st)

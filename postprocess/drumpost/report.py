@@ -19,6 +19,7 @@ import numpy as np
 
 from .animate import make_animation
 from .errors import DrumpostError
+from .findings import Group, GroupFindings, paper_checks
 from .forces import bridge_chains, build_networks, network_stats
 from .frames import first_frame, load_particle_frames
 from .geometry import DrumGeometry
@@ -35,6 +36,16 @@ from .plots import (
     segregation_figure,
     snapshot_grid_figure,
 )
+from .report_groups import (
+    FIGURE_CAPTION,
+    MEMBER_COLUMNS,
+    PLATEAU_COLUMNS,
+    group_curves,
+    md_members,
+    md_plateaus,
+    member_rows,
+    plateau_rows,
+)
 from .runfolder import RunFolder
 from .runinfo import LogInfo, TimeAxis
 from .runmeta import output_schedule, resolve_radius, run_log
@@ -43,7 +54,6 @@ from .series import CSV_COLUMNS, Series, segregation_series
 from .species import SpeciesSpec
 from .stages import Stages, detect_stages
 from .summary import write_summary
-from .validate import qualitative_checks
 
 __all__ = ["PAPER_TIMES", "ReportOptions", "make_report"]
 
@@ -354,25 +364,47 @@ def _run_one(run: RunFolder, out: Path, o: ReportOptions, force: bool) -> _RunRe
 
 
 def _segregation_overlay(
-    results: List[_RunResult], out: Path, o: ReportOptions, force: bool
+    found: Sequence[GroupFindings], xlabel: str, out: Path, o: ReportOptions, force: bool
 ) -> Tuple[str, str]:
-    curves = []
-    for res in results:
-        x, xl = res.series.x()
-        curves.append({"label": res.label, "x": x, "S": res.series.array("S"), "xlabel": xl})
-    xlabel = curves[0]["xlabel"] if len({c["xlabel"] for c in curves}) == 1 else "x"
+    curves, stages = group_curves(found)
     segregation_figure(
         curves,
         check_writable(out / "segregation.png", force),
         xlabel=xlabel,
-        stages=[r.stages for r in results],
+        stages=stages,
         dpi=o.dpi,
     )
-    return (
-        "Segregation index S (Gao et al. 2011, Eq. 5-7); dashed: end of fast mixing, dotted: start "
-        "of steady state, band: plateau +/- tolerance",
-        "segregation.png",
-    )
+    return FIGURE_CAPTION, "segregation.png"
+
+
+def _check_groups(labels: Sequence[str], groups) -> None:
+    """Every group names known runs, each run is in one group at most, labels differ."""
+    used: List[str] = []
+    for label, members in groups or []:
+        missing = [m for m in members if m not in labels]
+        if not members or missing:
+            raise DrumpostError(
+                f"group {label!r}: "
+                + (f"no run labelled {missing} (runs: {list(labels)})" if missing else "no runs")
+            )
+        again = [m for m in members if m in used]
+        if again:
+            raise DrumpostError(f"group {label!r}: runs {again} are already in another group")
+        used += list(members)
+    names = [g for g, _ in groups or []] + [r for r in labels if r not in used]
+    if len(set(names)) != len(names):
+        raise DrumpostError(f"group and run labels must differ, got {names}")
+
+
+def _groups(results: List[_RunResult], groups) -> List[Group]:
+    """Findings groups from (label, member labels); runs in no group are groups of one."""
+    by = {r.label: r for r in results}
+    out = []
+    for label, members in groups or []:
+        rs = [by[m] for m in members]
+        out.append(Group(label, [r.series for r in rs], [r.stages for r in rs]))
+    used = {m for _, members in groups or [] for m in members}
+    return out + [Group(r.label, [r.series], [r.stages]) for r in results if r.label not in used]
 
 
 def _snapshot_grid(
@@ -433,32 +465,46 @@ def make_report(
     out: Path,
     options: Optional[ReportOptions] = None,
     force: bool = False,
+    groups: Optional[Sequence[Tuple[str, Sequence[str]]]] = None,
 ) -> Path:
-    """Write the report folder; returns the path of summary.md. The report is written into a
-    temporary folder beside ``out`` and moved into place at the end: a failed report leaves
-    nothing, and ``force`` replaces a previous report folder as a whole."""
+    """Write the report folder; returns the path of summary.md. ``groups``: (label, run labels)
+    of ensembles (members: same case and setting, other insertion seeds); runs in no group are
+    reported alone. The report is written into a temporary folder beside ``out`` and moved
+    into place at the end: a failed report leaves nothing, and ``force`` replaces a previous
+    report folder as a whole."""
     options = options or ReportOptions()
     out = Path(out)
     labels = [r.label for r in runs]
     if len(set(labels)) != len(labels):
         raise DrumpostError(f"run labels must differ, got {labels}; use --labels")
+    _check_groups(labels, groups)
     with staged_folder(out, force, "summary.md") as tmp:
-        _write_report(runs, tmp, options)
+        _write_report(runs, tmp, options, groups)
     return out / "summary.md"
 
 
-def _write_report(runs: Sequence[RunFolder], out: Path, options: ReportOptions) -> None:
+def _write_report(
+    runs: Sequence[RunFolder], out: Path, options: ReportOptions, groups=None
+) -> None:
     force = False  # a fresh folder
     results = [_run_one(r, out, options, force) for r in runs]
-    figs = [_segregation_overlay(results, out, options, force)]
+    found, checks = paper_checks(_groups(results, groups))
+    xls = {r.series.x()[1] for r in results}
+    xlabel = xls.pop() if len(xls) == 1 else "x"
+    figs = [_segregation_overlay(found, xlabel, out, options, force)]
     figs += _snapshot_grid(results, out, options, force)
     more, pats, fstats = _tables(results, out, force)
     figs += more
-    checks = qualitative_checks([r.series for r in results], stages=[r.stages for r in results])
     write_csv(
         out / "checks.csv",
         [c.as_dict() for c in checks],
         ["check", "run", "result", "value", "criterion"],
         force,
     )
-    write_summary(out, results, figs, checks, fstats, pats, options, force)
+    write_csv(out / "plateaus.csv", plateau_rows(found), PLATEAU_COLUMNS, force)
+    patterns = {p["label"]: p["pattern"] for p in pats}
+    if any(g.ensemble for g in found):
+        write_csv(out / "members.csv", member_rows(found, patterns), MEMBER_COLUMNS, force)
+    unit = {"revolutions": "rev", "time (s)": "s", "step": "steps"}.get(xlabel, "")
+    groups_md = md_plateaus(found, unit) + md_members(found, patterns)
+    write_summary(out, results, figs, checks, fstats, pats, options, force, groups_md)

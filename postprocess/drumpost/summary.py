@@ -139,10 +139,13 @@ def _md_checks(checks) -> List[str]:
     return md
 
 
-def write_summary(out: Path, results: List, figs, checks, fstats, pats, o, force: bool) -> Path:
-    """Write summary.md and summary.html; print the "Not produced" list to stderr."""
-    md = _md_header(results, o) + _md_segregation(results) + _md_pattern(pats)
-    md += _md_forces(fstats) + _md_checks(checks)
+def write_summary(
+    out: Path, results: List, figs, checks, fstats, pats, o, force: bool, groups_md=()
+) -> Path:
+    """Write summary.md and summary.html; print the "Not produced" list to stderr.
+    ``groups_md``: the plateau and ensemble sections (:mod:`drumpost.report_groups`)."""
+    md = _md_header(results, o) + _md_segregation(results) + list(groups_md)
+    md += _md_pattern(pats) + _md_forces(fstats) + _md_checks(checks)
     problems = [(r.label, p) for r in results for p in r.problems]
     if problems:
         md += ["", "## Not produced", ""] + [f"- {lab}: {p}" for lab, p in problems]

@@ -278,3 +278,35 @@ def log_near(paths: Sequence[Path]) -> Optional[Path]:
         if cand.is_file():
             return cand
     return None
+
+
+GROUP_HELP = (
+    "an ensemble: its label, then its runs (the same case and setting with other insertion "
+    "seeds), e.g. --group dry runs/dry_s1 runs/dry_s2; repeatable; members are labelled by "
+    "their folder or file names and must share one output schedule; plateaus and the paper's "
+    "checks are then those of the ensemble (mean over members, SE from their spread)"
+)
+
+
+def add_groups(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--group", action="append", nargs="+", metavar=("LABEL", "RUN"), help=GROUP_HELP)
+
+
+def groups(a) -> List[Tuple[str, List[str]]]:
+    """--group LABEL RUN [RUN ...] options as (label, runs); OptionError for a group without
+    runs or a label that is a path."""
+    out: List[Tuple[str, List[str]]] = []
+    for item in a.group or []:
+        label, runs = item[0], item[1:]
+        if "/" in label or "\\" in label:
+            raise OptionError(
+                f"--group {label}: the first value is the group's label (a word such as dry), "
+                "then its runs: --group LABEL RUN [RUN ...]"
+            )
+        if not runs:
+            raise OptionError(f"--group {label}: no runs; use --group LABEL RUN [RUN ...]")
+        out.append((label, list(runs)))
+    labels = [g for g, _ in out]
+    if len(set(labels)) != len(labels):
+        raise OptionError(f"--group labels must differ, got {labels}")
+    return out

@@ -5,10 +5,12 @@ from __future__ import annotations
 import argparse
 import json
 from pathlib import Path
-from typing import Dict, List
+from typing import Dict, List, Optional, Tuple
 
 from ..errors import OptionError
+from ..findings import Group
 from ..outputs import check_all_writable
+from ..report_groups import plateau_rows
 from ..runfolder import discover_run
 from ..series import Series, segregation_series, series_from_csv
 from . import _common as c
@@ -19,12 +21,13 @@ HELP = "the paper's qualitative findings; compare with references"
 DESCRIPTION = (
     "Checks S0 ~ 0.5, fast fall, plateau, S_wet < S_dry (labels containing "
     "'dry'/'wet'); with --reference, RMS and plateau differences against a CSV with "
-    "columns revolutions,S[,S_err]. Exit status 1 if a check fails."
+    "columns revolutions,S[,S_err]. Ensembles: --group LABEL RUN [RUN ...]. Every comparison "
+    "is decided at 95 % (pass / FAIL / not resolved). Exit status 1 if a check fails."
 )
 
 
 def add_args(p: argparse.ArgumentParser) -> None:
-    p.add_argument("runs", nargs="+", metavar="RUN", help="S CSVs or run folders")
+    p.add_argument("runs", nargs="*", metavar="RUN", help="S CSVs or run folders (each alone)")
     p.add_argument("--labels", help="comma-separated labels (e.g. dry,wet)")
     p.add_argument(
         "--reference",
@@ -36,34 +39,41 @@ def add_args(p: argparse.ArgumentParser) -> None:
     p.add_argument("--json", help="write the results as JSON")
     p.add_argument("--plot", help="PNG of the runs and the reference")
     p.add_argument("--no-fail", action="store_true", help="exit 0 even if a check fails")
+    c.add_groups(p)
     c.add_common(p)
 
 
-def _runs(a) -> List[Series]:
-    labels = a.labels.split(",") if a.labels else None
-    runs: List[Series] = []
-    for k, item in enumerate(a.runs):
-        lab = labels[k] if labels and k < len(labels) else None
-        if Path(item).is_dir():
-            run = discover_run(item, label=lab, particles_hint=FILES_HINT)
-            ctx = c.context(a, run)
-            geo = ctx.geometry
-            runs.append(
-                segregation_series(
-                    run.particles,
-                    run.label,
-                    c.species(a),
-                    geo,
-                    c.cell(a, geo, run.particles),
-                    c.origin(a),
-                    ctx.time_axis,
-                    progress=not a.no_progress,
-                    schedule=ctx.schedule,
-                )
-            )
-        else:
-            runs.append(series_from_csv(item, lab))
-    return runs
+def _series(a, item: str, lab: Optional[str]) -> Series:
+    if not Path(item).is_dir():
+        return series_from_csv(item, lab)
+    run = discover_run(item, label=lab, particles_hint=FILES_HINT)
+    ctx = c.context(a, run)
+    geo = ctx.geometry
+    return segregation_series(
+        run.particles,
+        run.label,
+        c.species(a),
+        geo,
+        c.cell(a, geo, run.particles),
+        c.origin(a),
+        ctx.time_axis,
+        progress=not a.no_progress,
+        schedule=ctx.schedule,
+    )
+
+
+def _runs(a) -> Tuple[List[Series], List[Group]]:
+    """All runs (positional ones, then the groups' members) and the findings groups."""
+    labels = c.labels(a, len(a.runs)) or [None] * len(a.runs)
+    single = [_series(a, item, lab) for item, lab in zip(a.runs, labels)]
+    groups = [Group(g, [_series(a, item, None) for item in items]) for g, items in c.groups(a)]
+    if not single and not groups:
+        raise OptionError("no runs given: RUN ... and/or --group LABEL RUN [RUN ...]")
+    runs = single + [m for g in groups for m in g.members]
+    names = [r.label for r in runs]
+    if len(set(names)) != len(names):
+        raise OptionError(f"run labels must differ, got {names}; rename files or use --labels")
+    return runs, [Group(r.label, [r]) for r in single] + groups
 
 
 def _references(a, runs: List[Series], result: Dict) -> Dict:
@@ -87,28 +97,48 @@ def _references(a, runs: List[Series], result: Dict) -> Dict:
     return refs
 
 
-def _plot(path: str, runs: List[Series], refs: Dict) -> None:
+def _plot(path: str, found, refs: Dict) -> None:
     from ..plots import segregation_figure
+    from ..report_groups import group_curves
 
-    curves = [{"label": r.label, "x": r.x()[0], "S": r.array("S")} for r in runs]
+    curves, stages = group_curves(found)
     ref = None
     if refs:
         lab, rr = next(iter(refs.items()))
         ref = {"x": rr["revolutions"], "S": rr["S"], "label": f"reference ({lab})"}
-    segregation_figure(curves, Path(path), xlabel=runs[0].x()[1], reference=ref)
+    xlabel = found[0].members[0].xlabel
+    segregation_figure(curves, Path(path), xlabel=xlabel, reference=ref, stages=stages)
 
 
-def run(a) -> int:
-    from ..validate import qualitative_checks
-
-    runs = _runs(a)
-    check_all_writable([a.json, a.plot], a.force)
-    checks = qualitative_checks(runs, tol_s0=a.tol_s0)
-    result = {"checks": [ch.as_dict() for ch in checks], "references": []}
-    refs = _references(a, runs, result)
+def _print(checks, found) -> None:
     for ch in checks:
         d = ch.as_dict()
         print(f"{d['result']:5s} {d['check']:18s} {d['run']:10s} {d['value']}  [{d['criterion']}]")
+    for row in plateau_rows(found):
+        if "mean" not in row:
+            print(f"plateau {row['label']}: none ({row['warning']})")
+            continue
+        print(
+            f"plateau {row['label']}: {row['mean']:.4f} +/- {row['se']:.2g} (SE, {row['kind']}, "
+            f"{row['members']} run(s)), 95% CI [{row['ci95_low']:.4f}, {row['ci95_high']:.4f}], "
+            f"window {row['window_start']:.3g}-{row['window_end']:.3g} "
+            f"({row['window_frames']} frames)"
+        )
+
+
+def run(a) -> int:
+    from ..findings import paper_checks
+
+    runs, groups = _runs(a)
+    check_all_writable([a.json, a.plot], a.force)
+    found, checks = paper_checks(groups, tol_s0=a.tol_s0)
+    result = {
+        "checks": [ch.as_dict() for ch in checks],
+        "plateaus": plateau_rows(found),
+        "references": [],
+    }
+    refs = _references(a, runs, result)
+    _print(checks, found)
     for r in result["references"]:
         print(
             f"ref   {r['run']}: RMS {r['rms_difference']:.4f} over {r['n_compared']} points, "
@@ -118,6 +148,6 @@ def run(a) -> int:
     if a.json:
         Path(a.json).write_text(json.dumps(result, indent=2, default=float))
     if a.plot:
-        _plot(a.plot, runs, refs)
+        _plot(a.plot, found, refs)
     failed = any(ch.passed is False for ch in checks)
     return 1 if failed and not a.no_fail else 0

@@ -1,0 +1,137 @@
+#!/bin/sh
+# Run-folder bookkeeping of the drum cases, called by cases/drum_common.in through `shell`
+# (LIGGGHTS 3.8.0 cannot test files or compare strings itself).  POSIX sh + awk.
+#
+#   drum_run.sh check OUT RUNDIR RESUME OVERWRITE NAME VALUE [NAME VALUE ...]
+#       decide how the run may use RUNDIR and write the decision to OUT as LIGGGHTS commands:
+#       start (fresh folder; RUNDIR created, run.params written), resume (variables ckpt_file,
+#       ckpt_step of the newest complete checkpoint) or refuse (print the reason, quit).
+#       The NAME VALUE pairs are the run's identity (written to / compared with run.params).
+#   drum_run.sh require OUT FILE MESSAGE...
+#       OUT gets a refusal printing MESSAGE unless FILE exists (then OUT is empty).
+#   drum_run.sh mark RUNDIR STEP REVS FILE
+#       append a checkpoint line to RUNDIR/checkpoints.txt once FILE (a complete restart) exists:
+#         checkpoint step STEP revolutions REVS file NAME bytes SIZE
+#   drum_run.sh finish RUNDIR STEP REVS
+#       append "finished step STEP revolutions REVS" to RUNDIR/checkpoints.txt
+#   drum_run.sh clock FILE NAME
+#       write "variable NAME equal SECONDS" (wall clock) to FILE: the progress lines' chunk rate
+#   drum_run.sh status RUNDIR
+#       print one word: none (no run), finished, resumable (a complete checkpoint), started
+#       (no complete checkpoint yet); used by the job chains (drum_chain.sh, drum_slurm.sh).
+#
+# Nothing in RUNDIR is changed unless the decision is start (or overwrite, which empties it).
+set -u
+
+ERR="drum: ERROR:"
+
+refuse() {  # $1 = OUT, rest = message (no double quotes, no dollar signs)
+  out="$1"; shift
+  msg=$(printf '%s' "$*" | tr -d '"$')
+  printf 'print "%s %s"\nquit\n' "$ERR" "$msg" > "$out.tmp" && mv -f "$out.tmp" "$out"
+  exit 0
+}
+
+# newest complete checkpoint of $1: prints "STEP FILE" or nothing.  A line counts when it is
+# whole (7 fields ending in bytes SIZE) and its file exists with exactly SIZE bytes.
+newest_checkpoint() {
+  [ -f "$1/checkpoints.txt" ] || return 0
+  awk '$1 == "checkpoint" && NF == 9 && $8 == "bytes" { print $3, $7, $9 }' "$1/checkpoints.txt" |
+  while read -r step file size; do
+    if [ -f "$1/$file" ] && [ "$(wc -c < "$1/$file" | tr -d ' ')" = "$size" ]; then
+      echo "$step $file"
+    fi
+  done | tail -n 1
+}
+
+finished_line() {
+  [ -f "$1/checkpoints.txt" ] && awk '$1 == "finished" && NF == 5' "$1/checkpoints.txt" | tail -n 1
+}
+
+status() {
+  d="$1"
+  if [ ! -f "$d/run.params" ]; then echo none
+  elif [ -n "$(finished_line "$d")" ]; then echo finished
+  elif [ -n "$(newest_checkpoint "$d")" ]; then echo resumable
+  else echo started
+  fi
+}
+
+write_params() {  # $1 = file, rest = NAME VALUE pairs
+  f="$1"; shift
+  : > "$f.tmp"
+  while [ $# -ge 2 ]; do printf '%s %s\n' "$1" "$2" >> "$f.tmp"; shift 2; done
+  mv -f "$f.tmp" "$f"
+}
+
+# names whose value differs between run.params ($1) and the NAME VALUE pairs of this command
+# (numbers compared as numbers, so 0.1 and 0.10 agree); missing names count as different
+changed_params() {
+  f="$1"; shift
+  new=$(while [ $# -ge 2 ]; do printf '%s %s\n' "$1" "$2"; shift 2; done)
+  printf '%s\n' "$new" | awk -v old="$f" '
+    BEGIN { while ((getline line < old) > 0) { split(line, w, " "); have[w[1]] = 1; val[w[1]] = w[2] } }
+    function num(s) { return s ~ /^[-+]?([0-9]+\.?[0-9]*|\.[0-9]+)([eE][-+]?[0-9]+)?$/ }
+    { n = $1; v = $2
+      if (!(n in have)) { printf "%s (not in run.params) ", n; next }
+      if (num(v) && num(val[n])) { if (v + 0 != val[n] + 0) printf "%s (run %s, now %s) ", n, val[n], v }
+      else if (v != val[n]) printf "%s (run %s, now %s) ", n, val[n], v }'
+}
+
+check() {
+  out="$1" rundir="$2" resume="$3" overwrite="$4"; shift 4
+  hint="use a new -var rundir DIR, -var overwrite 1 to replace it, or -var resume 1 to continue it"
+  case "$resume$overwrite" in 00|01|10) ;; *)
+    refuse "$out" "resume = $resume, overwrite = $overwrite: each must be 0 or 1, not both 1" ;; esac
+  st=none
+  [ -d "$rundir" ] && st=$(status "$rundir")
+  if [ "$resume" = 1 ]; then
+    [ -d "$rundir" ] || refuse "$out" "resume 1: run folder $rundir does not exist, nothing to resume"
+    [ "$st" = none ] && refuse "$out" "resume 1: $rundir holds no drum run (no run.params), nothing to resume"
+    changed=$(changed_params "$rundir/run.params" "$@")
+    [ -n "$changed" ] && refuse "$out" "resume 1: parameters differ from the run in $rundir: $changed- resume with the run's values or start a new run (-var rundir DIR)"
+    fin=$(finished_line "$rundir")
+    [ -n "$fin" ] && refuse "$out" "resume 1: the run in $rundir is finished ($fin): nothing to resume"
+    ck=$(newest_checkpoint "$rundir")
+    [ -z "$ck" ] && refuse "$out" "resume 1: $rundir has no complete checkpoint yet (checkpoints.txt), nothing to resume: start it again with -var overwrite 1"
+    set -- $ck
+    printf 'variable rd_resume equal 1\nvariable ckpt_step equal %s\nvariable ckpt_file string %s\n' \
+      "$1" "$rundir/$2" > "$out.tmp" && mv -f "$out.tmp" "$out"
+    exit 0
+  fi
+  if [ -d "$rundir" ] && [ -n "$(ls -A "$rundir" 2>/dev/null)" ]; then
+    if [ "$overwrite" = 1 ]; then
+      [ -f "$rundir/run.params" ] || [ -f "$rundir/log.liggghts" ] ||
+        refuse "$out" "overwrite 1: $rundir is not empty and is no drum run folder (no run.params or log.liggghts): not deleting it"
+      rm -rf "$rundir" || refuse "$out" "overwrite 1: could not empty $rundir"
+    else
+      what="files of another run"
+      [ -f "$rundir/run.params" ] && what="the run $(awk '$1=="case"||$1=="preset"{printf "%s ", $2}' "$rundir/run.params")($st)"
+      refuse "$out" "run folder $rundir is not empty, it holds $what: $hint"
+    fi
+  fi
+  mkdir -p "$rundir" 2>/dev/null || refuse "$out" "cannot create run folder $rundir"
+  write_params "$rundir/run.params" "$@"
+  printf 'variable rd_resume equal 0\nvariable ckpt_step equal 0\nvariable ckpt_file string none\n' \
+    > "$out.tmp" && mv -f "$out.tmp" "$out"
+}
+
+cmd="${1:-}"
+[ $# -gt 0 ] && shift
+case "$cmd" in
+  check) check "$@" ;;
+  require)
+    out="$1" file="$2"; shift 2
+    if [ -f "$file" ]; then : > "$out"; else refuse "$out" "$*"; fi ;;
+  mark)
+    rundir="$1" step="$2" revs="$3" file="$4"
+    [ -f "$file" ] || { echo "drum_run.sh: $file missing, no checkpoint line" >&2; exit 1; }
+    size=$(wc -c < "$file" | tr -d ' ')
+    printf 'checkpoint step %s revolutions %s file %s bytes %s\n' "$step" "$revs" "$(basename "$file")" "$size" \
+      >> "$rundir/checkpoints.txt" ;;
+  finish) printf 'finished step %s revolutions %s\n' "$2" "$3" >> "$1/checkpoints.txt" ;;
+  status) status "$1" ;;
+  clock)  # FILE NAME: FILE = "variable NAME equal <wall-clock seconds>"
+    printf 'variable %s equal %s\n' "$2" "$(date +%s.%N 2>/dev/null || date +%s)" > "$1" ;;
+  *) sed -n '2,20p' "$0"; exit 2 ;;
+esac

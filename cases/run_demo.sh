@@ -6,8 +6,9 @@
 # Default: both cases at the same time, one MPI rank each (2 cores busy; the fastest way on a
 # 2-core machine, docs/drum-cases.md).  --sequential: one case after the other with -np N.
 # Environment: LIGGGHTS_BIN (default build/liggghts), MODEL (lsd|stock, default lsd).
-# Prints the run folders and the wall time of each case; the postprocessing (drumpost report)
-# is run by `make demo` afterwards.
+# Prints the cases' progress lines (revolutions, rate, ETA) while they run, then the run folders
+# and the wall time of each case; the postprocessing (drumpost report) is run by `make demo`
+# afterwards.  An earlier run in a run folder is replaced (-var overwrite 1).
 set -euo pipefail
 
 preset=demo
@@ -34,14 +35,12 @@ cd "$repo"
 run_case() {  # $1 = drum_dry | drum_wet
   local case="$1" rundir="runs/${1}_${preset}" start end
   local cmd=("$bin" -log none -in "cases/$case.in" -var preset "$preset" -var model "$model"
-             -var casedir "$repo/cases" -var meshdir "$repo/meshes" -var rundir "$rundir")
+             -var casedir "$repo/cases" -var meshdir "$repo/meshes" -var rundir "$rundir"
+             -var overwrite 1)
   if [ "$np" -gt 1 ]; then
     cmd=(mpirun --allow-run-as-root -np "$np" "${cmd[@]}")
   fi
-  if [ -e "$rundir" ]; then
-    echo "run_demo.sh: replacing the previous run folder $rundir"
-    rm -rf "$rundir"
-  fi
+  [ -e "$rundir" ] && echo "run_demo.sh: replacing the previous run folder $rundir"
   start=$(date +%s)
   "${cmd[@]}" > "runs/${case}_${preset}.screen" 2>&1 || {
     echo "run_demo.sh: $case failed, see runs/${case}_${preset}.screen" >&2; return 1; }
@@ -49,15 +48,32 @@ run_case() {  # $1 = drum_dry | drum_wet
   echo "$case ($preset, np $np): $((end - start)) s wall, outputs in $rundir"
 }
 
+# the newest "drum: progress" line of each running case, when it changes (every 10 s)
+show_progress() {  # $@ = pids to watch
+  local last_dry="" last_wet="" line c p alive=1
+  while [ "$alive" -eq 1 ]; do
+    alive=0
+    for p in "$@"; do kill -0 "$p" 2>/dev/null && alive=1; done
+    sleep 10
+    for c in drum_dry drum_wet; do
+      line="$(grep -a 'drum: progress' "runs/${c}_${preset}.screen" 2>/dev/null | tail -n 1)" || true
+      if [ "$c" = drum_dry ] && [ -n "$line" ] && [ "$line" != "$last_dry" ]; then echo "$c: ${line#drum: }"; last_dry="$line"; fi
+      if [ "$c" = drum_wet ] && [ -n "$line" ] && [ "$line" != "$last_wet" ]; then echo "$c: ${line#drum: }"; last_wet="$line"; fi
+    done
+  done
+}
+
 if [ "$sequential" -eq 1 ]; then
-  run_case drum_dry
-  run_case drum_wet
+  run_case drum_dry & pid=$!; show_progress "$pid"; wait "$pid"
+  run_case drum_wet & pid=$!; show_progress "$pid"; wait "$pid"
 else
   run_case drum_dry & pid_dry=$!
   run_case drum_wet & pid_wet=$!
+  show_progress "$pid_dry" "$pid_wet" & pid_mon=$!
   status=0
   wait "$pid_dry" || status=1
   wait "$pid_wet" || status=1
+  kill "$pid_mon" 2>/dev/null || true
   [ "$status" -eq 0 ] || exit 1
 fi
 echo "run folders: $repo/runs/drum_dry_$preset $repo/runs/drum_wet_$preset"

@@ -1,0 +1,311 @@
+"""Long-run lifecycle of the drum cases: checkpoints, resume, run folders, errors that must not
+vanish (docs/drum-cases.md "Long runs", "Run folders", "Errors").
+
+The expectations are behavioural and independent of the code under test: a resumed run must
+reproduce the uninterrupted one (its own dumps, bit for bit on one rank, 1e-12 relative on two);
+a refused run must leave its folder byte-identical (SHA-256 of every file); every refusal is a
+one-line "drum: ERROR:" message that reaches a redirected stdout file and the log.  Runs use the
+`test` preset with short rotations (revolutions 0.006 = 3 checkpoints of 0.002 revolution).
+"""
+from __future__ import annotations
+
+import hashlib
+import os
+import random
+import shutil
+import signal
+import subprocess
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import drum_outputs as do
+
+REVS = "0.006"   # 3 checkpoints at 0.002 revolution (676 steps each)
+CKPT = "0.002"
+
+
+def _cmd(case: str, rundir: Path, *extra: str, np_ranks: int = 1, casedir: bool = True,
+         preset: str = "test") -> list[str]:
+    cmd = [str(do.liggghts_binary()), "-in", str(do.CASES / f"{case}.in"), "-var", "preset", preset,
+           "-var", "rundir", str(rundir), "-var", "revolutions", REVS,
+           "-var", "checkpoint_every_rev", CKPT, *extra]
+    if casedir:
+        cmd += ["-var", "casedir", str(do.CASES), "-var", "meshdir", str(do.MESHES)]
+    if np_ranks > 1:
+        cmd = [shutil.which("mpirun") or "mpirun", "--allow-run-as-root", "-np", str(np_ranks)] + cmd
+    return cmd
+
+
+def _env() -> dict[str, str]:
+    return dict(os.environ, OMPI_MCA_rmaps_base_oversubscribe="1", OMPI_MCA_mpi_yield_when_idle="1")
+
+
+def _run(cmd: list[str], cwd: Path, timeout: float = 600) -> tuple[int, str]:
+    """Run with stdout redirected to a file (as a batch job does); return (exit code, file text)."""
+    cwd.mkdir(parents=True, exist_ok=True)
+    out = cwd / "screen.txt"
+    with out.open("w") as f:
+        rc = subprocess.run(cmd, cwd=cwd, env=_env(), stdout=f, stderr=subprocess.STDOUT,
+                            timeout=timeout).returncode
+    return rc, out.read_text(errors="replace")
+
+
+def _ok(cmd: list[str], cwd: Path) -> str:
+    rc, text = _run(cmd, cwd)
+    if rc != 0 or "ERROR" in text:
+        raise RuntimeError(f"run failed (exit {rc}): {' '.join(cmd)}\n" + "\n".join(text.splitlines()[-30:]))
+    return text
+
+
+def _tree_hash(folder: Path) -> dict[str, str]:
+    if not folder.exists():
+        return {}
+    return {str(p.relative_to(folder)): hashlib.sha256(p.read_bytes()).hexdigest()
+            for p in sorted(folder.rglob("*")) if p.is_file()}
+
+
+def _outputs(rundir: Path) -> dict[str, bytes]:
+    return {p.name: p.read_bytes() for p in sorted(rundir.iterdir())
+            if p.name.startswith(("particles_", "pairs_", "mesh_"))}
+
+
+def _checkpoints(rundir: Path) -> list[int]:
+    return [int(ln.split()[2]) for ln in (rundir / "checkpoints.txt").read_text().splitlines()
+            if ln.startswith("checkpoint ")]
+
+
+def _bridges(pair_dump: Path) -> dict[tuple[int, int], float]:
+    loc = do.read_dump(pair_dump).data
+    keep = loc[:, 18] > 0.0  # lb_state
+    ids = np.sort(loc[keep][:, 6:8].astype(np.int64), axis=1)
+    return {(int(a), int(b)): float(v) for (a, b), v in zip(ids, loc[keep][:, 21])}
+
+
+def _error_lines(text: str) -> list[str]:
+    return [ln for ln in text.splitlines() if ln.startswith("drum: ERROR:")]
+
+
+# ------------------------------------------------------------------ uninterrupted runs (a)
+_A: dict[str, Path] = {}
+
+
+@pytest.fixture(scope="module", params=["drum_dry", "drum_wet"], ids=["dry", "wet"])
+def run_a(request, tmp_path_factory) -> tuple[str, Path]:
+    case = request.param
+    if case not in _A:
+        work = tmp_path_factory.mktemp(f"{case}_a")
+        _ok(_cmd(case, work / "run"), work)
+        _A[case] = work / "run"
+    return case, _A[case]
+
+
+def test_checkpoints_alternate_and_finish(run_a):
+    case, rundir = run_a
+    lines = (rundir / "checkpoints.txt").read_text().splitlines()
+    steps = _checkpoints(rundir)
+    n_ckpt = steps[1]
+    assert steps == [0, n_ckpt, 2 * n_ckpt, 3 * n_ckpt]
+    files = [ln.split()[6] for ln in lines if ln.startswith("checkpoint ")]
+    assert files == ["settled.restart", "checkpoint.1.restart", "checkpoint.0.restart",
+                     "checkpoint.1.restart"]
+    for ln in lines[-3:-1]:  # the two slot files hold the last two checkpoints, whole
+        assert (rundir / ln.split()[6]).stat().st_size == int(ln.split()[8])
+    assert lines[-1].split()[:3] == ["finished", "step", str(3 * n_ckpt)]
+    log = (rundir / "log.liggghts").read_text()
+    assert log.count("drum: progress ") >= 40  # every 2 % of the rotation
+    assert "drum: done" in log
+
+
+def test_killed_run_resumes_bit_identical(run_a, tmp_path):
+    """(b) SIGKILL at a random moment after the first rotation checkpoint, then -var resume 1:
+    every dump equals the uninterrupted run's, byte for byte (one rank); every bridge of (a)
+    exists in (b) with the same volume; the log has one 'resumed at step' segment line."""
+    case, rundir_a = run_a
+    rundir = tmp_path / "run"
+    proc = subprocess.Popen(_cmd(case, rundir), cwd=tmp_path, env=_env(),
+                            stdout=subprocess.DEVNULL, stderr=subprocess.STDOUT)
+    deadline = time.time() + 600
+    while time.time() < deadline and proc.poll() is None:
+        marker = rundir / "checkpoints.txt"
+        if marker.exists() and len(_checkpoints(rundir)) >= 2:
+            break
+        time.sleep(0.1)
+    assert proc.poll() is None, "the run ended before it could be killed"
+    time.sleep(random.uniform(0.0, 1.0))
+    proc.send_signal(signal.SIGKILL)
+    proc.wait()
+    assert "finished" not in (rundir / "checkpoints.txt").read_text()
+    text = _ok(_cmd(case, rundir, "-var", "resume", "1"), tmp_path)
+    assert "drum: resumed at step" in text
+    out_a, out_b = _outputs(rundir_a), _outputs(rundir)
+    assert sorted(out_a) == sorted(out_b), "missing or extra dump steps after the resume"
+    different = [name for name in out_a if out_a[name] != out_b[name]]
+    assert different == []
+    for pairs in sorted(rundir_a.glob("pairs_*.dump")):
+        assert _bridges(pairs) == _bridges(rundir / pairs.name)
+    log = (rundir / "log.liggghts").read_text()
+    assert log.count("drum: resumed at step") == 1
+    assert log.index("drum: new run in") < log.index("drum: resumed at step")
+
+
+def _cut_back(src: Path, dst: Path, keep_step: int, truncate_newest: bool) -> None:
+    """Copy a finished run folder and make it look killed after checkpoint keep_step: later
+    checkpoint lines and outputs removed; with truncate_newest the next checkpoint's line stays
+    and its file is cut in half (a checkpoint whose writing was interrupted)."""
+    shutil.copytree(src, dst)
+    lines = (dst / "checkpoints.txt").read_text().splitlines()
+    kept = [ln for ln in lines if ln.startswith("checkpoint ") and int(ln.split()[2]) <= keep_step]
+    newer = [ln for ln in lines if ln.startswith("checkpoint ") and int(ln.split()[2]) > keep_step]
+    if truncate_newest:
+        f = dst / newer[0].split()[6]
+        f.write_bytes(f.read_bytes()[: f.stat().st_size // 2])
+        kept.append(newer[0])
+    (dst / "checkpoints.txt").write_text("\n".join(kept) + "\n")
+    for p in dst.iterdir():
+        if p.name.startswith(("particles_", "pairs_", "mesh_")) and int(p.stem.split("_")[-1]) > keep_step:
+            p.unlink()
+
+
+def test_interrupted_checkpoint_falls_back(run_a, tmp_path):
+    """(c) The newest checkpoint file is incomplete (half its recorded size): the resume uses
+    the previous complete one and the dumps again equal the uninterrupted run's."""
+    case, rundir_a = run_a
+    steps = _checkpoints(rundir_a)
+    rundir = tmp_path / "run"
+    # keep checkpoint 2 (file checkpoint.0.restart is still there), truncate checkpoint 3's file
+    _cut_back(rundir_a, rundir, steps[2], truncate_newest=True)
+    text = _ok(_cmd(case, rundir, "-var", "resume", "1"), tmp_path)
+    assert f"drum: resumed at step {steps[2]} " in text
+    out_a, out_b = _outputs(rundir_a), _outputs(rundir)
+    assert sorted(out_a) == sorted(out_b)
+    assert [n for n in out_a if out_a[n] != out_b[n]] == []
+
+
+def test_two_ranks_resume_matches(drum_run, tmp_path):
+    """Two ranks: the session's uninterrupted run (conftest, mpirun -np 2, 2 checkpoints) cut
+    back to its first rotation checkpoint and resumed on 2 ranks: positions equal to 1e-12
+    relative, the same bridges with the same volumes."""
+    src = drum_run.rundir
+    steps = _checkpoints(src)
+    rundir = tmp_path / "run"
+    _cut_back(src, rundir, steps[1], truncate_newest=False)
+    cmd = [shutil.which("mpirun") or "mpirun", "--allow-run-as-root", "-np", "2",
+           str(do.liggghts_binary()), "-in", str(do.CASES / f"{drum_run.case}.in"),
+           "-var", "preset", "test", "-var", "rundir", str(rundir), "-var", "resume", "1",
+           "-var", "casedir", str(do.CASES), "-var", "meshdir", str(do.MESHES),
+           "-var", "model", os.environ.get("DRUM_TEST_MODEL", "lsd")]
+    _ok(cmd, tmp_path)
+    parts = do.frames(src, "particles")
+    assert [p.name for p in parts] == [p.name for p in do.frames(rundir, "particles")]
+    for p in parts:
+        a, b = do.read_dump(p), do.read_dump(rundir / p.name)
+        np.testing.assert_array_equal(a.col("id"), b.col("id"))
+        for c in ("x", "y", "z"):
+            np.testing.assert_allclose(b.col(c), a.col(c), rtol=1e-12, atol=0)
+    if drum_run.case == "drum_wet":
+        for pairs in do.frames(src, "pairs"):
+            assert _bridges(pairs) == _bridges(rundir / pairs.name)
+
+
+# ------------------------------------------------------------------ refusals: nothing changes
+def _refused(cmd: list[str], cwd: Path, folder: Path) -> str:
+    before = _tree_hash(folder)
+    rc, text = _run(cmd, cwd)
+    assert rc != 0
+    errors = _error_lines(text)
+    assert len(errors) == 1, text[-2000:]
+    assert _tree_hash(folder) == before, "a refused run changed its folder"
+    # the message is also in the log of the invocation (cwd/log.liggghts: the run's own log
+    # is not opened for a refused run)
+    assert errors[0] in (cwd / "log.liggghts").read_text(errors="replace")
+    return errors[0]
+
+
+def test_resume_empty_folder_refused(tmp_path):
+    rundir = tmp_path / "empty"
+    rundir.mkdir()
+    msg = _refused(_cmd("drum_dry", rundir, "-var", "resume", "1"), tmp_path / "cwd", rundir)
+    assert "nothing to resume" in msg and "no run.params" in msg
+    msg = _refused(_cmd("drum_dry", tmp_path / "absent", "-var", "resume", "1"), tmp_path / "cwd2",
+                   tmp_path / "absent")
+    assert "does not exist" in msg
+    assert not (tmp_path / "absent").exists()
+
+
+def test_resume_finished_refused(run_a, tmp_path):
+    case, rundir = run_a
+    msg = _refused(_cmd(case, rundir, "-var", "resume", "1"), tmp_path, rundir)
+    assert "is finished" in msg
+
+
+def test_resume_with_changed_parameter_refused(run_a, tmp_path):
+    case, src = run_a
+    rundir = tmp_path / "run"
+    _cut_back(src, rundir, _checkpoints(src)[1], truncate_newest=False)
+    msg = _refused(_cmd(case, rundir, "-var", "resume", "1", "-var", "mu_s", "0.5"), tmp_path / "cwd", rundir)
+    assert "mu_s (run 0.35, now 0.5)" in msg
+    # a value written differently but equal is the same parameter
+    _ok(_cmd(case, rundir, "-var", "resume", "1", "-var", "mu_s", "0.350"), tmp_path / "cwd2")
+
+
+def test_rerun_into_used_folder_refused_and_overwrite_starts_clean(run_a, tmp_path):
+    case, src = run_a
+    rundir = tmp_path / "run"
+    shutil.copytree(src, rundir)
+    msg = _refused(_cmd(case, rundir), tmp_path / "cwd", rundir)
+    assert "is not empty" in msg and "-var overwrite 1" in msg and "-var resume 1" in msg
+    # overwrite: the old outputs go; stopped early (bed not settled after 0.02 s) to stay cheap
+    rc, text = _run(_cmd(case, rundir, "-var", "overwrite", "1", "-var", "settle_max_s", "0.02",
+                         "-var", "mu_s", "0.5"), tmp_path / "cwd2")
+    assert rc != 0 and "drum: ERROR: bed not settled" in text
+    assert not list(rundir.glob("particles_*")) and not (rundir / "checkpoints.txt").exists()
+    assert "mu_s 0.5" in (rundir / "run.params").read_text().splitlines()
+    assert "bed not settled" in (rundir / "log.liggghts").read_text()
+
+
+def test_overwrite_refuses_a_folder_that_is_no_run(tmp_path):
+    folder = tmp_path / "notes"
+    folder.mkdir()
+    (folder / "thesis.txt").write_text("keep me")
+    msg = _refused(_cmd("drum_dry", folder, "-var", "overwrite", "1"), tmp_path / "cwd", folder)
+    assert "no drum run folder" in msg
+
+
+# ------------------------------------------------------------------ errors that must not vanish
+def test_negative_diameter_named(tmp_path):
+    msg = _refused(_cmd("drum_dry", tmp_path / "r", "-var", "D", "-1"), tmp_path, tmp_path / "r")
+    assert msg.startswith("drum: ERROR: D = -1 m")
+
+
+def test_missing_mesh_says_how_to_make_it(tmp_path):
+    msg = _refused(_cmd("drum_dry", tmp_path / "r", "-var", "D", "0.05"), tmp_path, tmp_path / "r")
+    assert "drum_D50_L15.stl" in msg and "make_drum_mesh.py --diameter 0.05" in msg
+    assert not (tmp_path / "r").exists()
+
+
+def test_absolute_input_from_another_folder_says_casedir(tmp_path):
+    msg = _refused(_cmd("drum_dry", tmp_path / "r", casedir=False), tmp_path, tmp_path / "r")
+    assert "-var casedir" in msg
+
+
+def test_unknown_preset_named(tmp_path):
+    msg = _refused(_cmd("drum_dry", tmp_path / "r", preset="huge"), tmp_path, tmp_path / "r")
+    assert "preset huge is unknown" in msg
+
+
+def test_timestep_check_runs_before_filling(tmp_path):
+    """The wet run's time-step check uses the rotation's viscosity before anything is inserted:
+    at twice the viscosity the bridge dashpot's report comes before the insertion (and, while
+    the viscous force is explicit, the run stops there)."""
+    rc, text = _run(_cmd("drum_wet", tmp_path / "r", "-var", "viscosity", "0.2",
+                         "-var", "revolutions", "0"), tmp_path)
+    dashpot = text.find("liquid-bridge dashpot")
+    assert dashpot >= 0
+    inserted = text.find("drum: inserted")
+    if rc != 0:
+        assert "ERROR" in text[dashpot - 400:dashpot + 400] and inserted < 0
+    else:
+        assert dashpot < inserted

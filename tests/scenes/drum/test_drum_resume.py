@@ -106,14 +106,16 @@ def test_checkpoints_alternate_and_finish(run_a):
     case, rundir = run_a
     lines = (rundir / "checkpoints.txt").read_text().splitlines()
     steps = _checkpoints(rundir)
-    n_ckpt = steps[1]
-    assert steps == [0, n_ckpt, 2 * n_ckpt, 3 * n_ckpt]
+    dt = do.log_timestep(rundir / "log.liggghts")
+    period = do.froude_period(do.preset_value("test", "D"))
+    n_ckpt, n_rot = round(float(CKPT) * period / dt), round(float(REVS) * period / dt)
+    assert steps == [0, n_ckpt, 2 * n_ckpt, n_rot]
     files = [ln.split()[6] for ln in lines if ln.startswith("checkpoint ")]
     assert files == ["settled.restart", "checkpoint.1.restart", "checkpoint.0.restart",
                      "checkpoint.1.restart"]
     for ln in lines[-3:-1]:  # the two slot files hold the last two checkpoints, whole
         assert (rundir / ln.split()[6]).stat().st_size == int(ln.split()[8])
-    assert lines[-1].split()[:3] == ["finished", "step", str(3 * n_ckpt)]
+    assert lines[-1].split()[:3] == ["finished", "step", str(n_rot)]
     log = (rundir / "log.liggghts").read_text()
     assert log.count("drum: progress ") >= 40  # every 2 % of the rotation
     assert "drum: done" in log
@@ -144,11 +146,14 @@ def test_killed_run_resumes_bit_identical(run_a, tmp_path):
     assert sorted(out_a) == sorted(out_b), "missing or extra dump steps after the resume"
     different = [name for name in out_a if out_a[name] != out_b[name]]
     assert different == []
-    for pairs in sorted(rundir_a.glob("pairs_*.dump")):
-        assert _bridges(pairs) == _bridges(rundir / pairs.name)
-    log = (rundir / "log.liggghts").read_text()
-    assert log.count("drum: resumed at step") == 1
-    assert log.index("drum: new run in") < log.index("drum: resumed at step")
+    if case == "drum_wet":
+        for pairs in sorted(rundir_a.glob("pairs_*.dump")):
+            bridges = _bridges(pairs)
+            assert bridges and _bridges(rundir / pairs.name) == bridges
+    log = (rundir / "log.liggghts").read_text().splitlines()
+    segments = [i for i, ln in enumerate(log) if ln.startswith("drum: resumed at step")]
+    starts = [i for i, ln in enumerate(log) if ln.startswith("drum: new run in")]
+    assert len(segments) == 1 and len(starts) == 1 and starts[0] < segments[0]
 
 
 def _cut_back(src: Path, dst: Path, keep_step: int, truncate_newest: bool) -> None:
@@ -309,3 +314,38 @@ def test_timestep_check_runs_before_filling(tmp_path):
         assert "ERROR" in text[dashpot - 400:dashpot + 400] and inserted < 0
     else:
         assert dashpot < inserted
+
+
+# ------------------------------------------------------------------ job chain (local loop)
+def test_chain_killed_and_restarted_finishes_like_one_run(tmp_path):
+    """cases/drum_chain.sh killed (its whole process group, SIGKILL) after the first rotation
+    checkpoint and started again continues the run to its end, with the dumps of an
+    uninterrupted run; started once more on the finished run it stops at once, changing
+    nothing."""
+    rundir_a = _A.get("drum_dry")
+    rundir = tmp_path / "run"
+    chain = ["sh", str(do.CASES / "drum_chain.sh"), str(do.CASES / "drum_dry.in"),
+             *_cmd("drum_dry", rundir)[3:]]
+    env = dict(_env(), LIGGGHTS_BIN=str(do.liggghts_binary()))
+    proc = subprocess.Popen(chain, cwd=tmp_path, env=env, stdout=subprocess.DEVNULL,
+                            stderr=subprocess.STDOUT, start_new_session=True)
+    deadline = time.time() + 600
+    while time.time() < deadline and proc.poll() is None:
+        if (rundir / "checkpoints.txt").exists() and len(_checkpoints(rundir)) >= 2:
+            break
+        time.sleep(0.1)
+    assert proc.poll() is None, "the chain ended before it could be killed"
+    os.killpg(proc.pid, signal.SIGKILL)
+    proc.wait()
+    assert "finished" not in (rundir / "checkpoints.txt").read_text()
+    done = subprocess.run(chain, cwd=tmp_path, env=env, capture_output=True, text=True, timeout=900)
+    assert done.returncode == 0, done.stdout[-2000:]
+    assert "segment 1 (resumable)" in done.stdout and "is finished" in done.stdout
+    if rundir_a is not None:  # the uninterrupted run of this module, when it ran
+        out_a, out_b = _outputs(rundir_a), _outputs(rundir)
+        assert sorted(out_a) == sorted(out_b)
+        assert [n for n in out_a if out_a[n] != out_b[n]] == []
+    before = _tree_hash(rundir)
+    again = subprocess.run(chain, cwd=tmp_path, env=env, capture_output=True, text=True, timeout=60)
+    assert again.returncode == 0 and "segment" not in again.stdout and "is finished" in again.stdout
+    assert _tree_hash(rundir) == before

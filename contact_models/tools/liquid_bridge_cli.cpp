@@ -8,7 +8,10 @@
 // rho1 [m] (signed meridian radius, >0 concave; null for a straight meridian), rho2 [m]
 // (radius of the gorge section), F_static, F_viscous [N, attractive positive; v_n > 0 =
 // separating], d_rupture [m], plus status. Beyond d_rupture every force is exactly 0 and
-// the geometry keys are null.
+// the geometry keys are null. Where the toroidal solution is not valid (status pinched: the
+// neck closes before d_rupture; volume_too_large: beyond the pendular range) no force is
+// printed (forces and geometry null) and the exit status is 3, with the reason on stderr.
+// Options are "--name value" or "--name=value", each at most once. Exit status 2: bad options.
 #include "kernels/liquid_bridge_toroidal.h"
 
 #include <cerrno>
@@ -33,8 +36,10 @@ const char* kUsage =
     "  --mu         liquid viscosity [Pa s], >= 0 (default 0)\n"
     "  --vn         relative normal velocity [m/s], > 0 separating (default 0)\n"
     "  --dmin       viscous clamp distance d_min [m], > 0 (default 1e-5)\n"
+    "Options: --name value or --name=value, each at most once.\n"
     "Prints one JSON object: beta1 beta2 rho1 rho2 F_static F_viscous d_rupture status\n"
-    "(forces attractive positive; 0 beyond d_rupture = (1 + theta/2) V^(1/3)).\n";
+    "(forces attractive positive; 0 beyond d_rupture = (1 + theta/2) V^(1/3)).\n"
+    "Exit status 3, forces null: no valid toroidal bridge (status pinched or volume_too_large).\n";
 
 int fail(const char* arg, const char* what)
 {
@@ -68,27 +73,38 @@ int main(int argc, char** argv)
     double mu = 0.0, vn = 0.0, dmin = 1e-5;
     bool r2_inf = false;
 
+    const char* names[] = {"--r1", "--r2", "--gap", "--theta-deg", "--volume", "--gamma",
+                           "--mu", "--vn", "--dmin"};
+    double* targets[] = {&r1, &r2, &gap, &theta_deg, &volume, &gamma, &mu, &vn, &dmin};
+    bool seen[9] = {false};
     for (int i = 1; i < argc; ++i) {
-        const std::string a = argv[i];
+        std::string a = argv[i];
         if (a == "--help" || a == "-h") {
             std::fputs(kUsage, stdout);
             return 0;
         }
-        const char* names[] = {"--r1", "--r2", "--gap", "--theta-deg", "--volume", "--gamma",
-                               "--mu", "--vn", "--dmin"};
-        double* targets[] = {&r1, &r2, &gap, &theta_deg, &volume, &gamma, &mu, &vn, &dmin};
+        std::string inline_val;
+        bool has_inline = false;
+        const std::size_t eq = a.find('=');
+        if (a.rfind("--", 0) == 0 && eq != std::string::npos) {  // --name=value
+            inline_val = a.substr(eq + 1);
+            a = a.substr(0, eq);
+            has_inline = true;
+        }
         int which = -1;
         for (int k = 0; k < 9; ++k)
             if (a == names[k]) which = k;
         if (which < 0) return fail(argv[i], "unknown argument");
-        if (i + 1 >= argc) return fail(argv[i], "missing value");
-        const char* val = argv[++i];
-        if (which == 1 && (std::strcmp(val, "inf") == 0 || std::strcmp(val, "Inf") == 0 ||
-                           std::strcmp(val, "infinity") == 0)) {
+        if (seen[which]) return fail(names[which], "given more than once");
+        seen[which] = true;
+        if (!has_inline && i + 1 >= argc) return fail(names[which], "missing value");
+        const std::string val = has_inline ? inline_val : std::string(argv[++i]);
+        if (which == 1 && (val == "inf" || val == "Inf" || val == "infinity")) {
             r2_inf = true;
             continue;
         }
-        if (!parse_double(val, *targets[which])) return fail(names[which], "not a finite number");
+        if (!parse_double(val.c_str(), *targets[which]))
+            return fail(names[which], "not a finite number");
     }
     if (!(r1 > 0.0)) return fail("--r1", "required, must be > 0");
     if (!r2_inf && !(r2 > 0.0)) return fail("--r2", "required, must be > 0 or 'inf'");
@@ -112,11 +128,12 @@ int main(int argc, char** argv)
     else if (s.status == kTooLarge) status = "volume_too_large";
     else if (s.status == kRuptured) status = "ruptured";
 
+    const bool invalid = s.status == kPinched || s.status == kTooLarge;
     std::printf("{");
-    if (s.status == kRuptured) {
+    if (s.status == kRuptured || invalid) {
         std::printf("\"beta1\": null, \"beta2\": null, \"rho1\": null, \"rho2\": null, ");
-        print_num("F_static", 0.0);
-        print_num("F_viscous", 0.0);
+        print_num("F_static", invalid ? NAN : 0.0);
+        print_num("F_viscous", invalid ? NAN : 0.0);
     } else {
         print_num("beta1", s.geo.beta1);
         print_num("beta2", beta2_of(s.geo));
@@ -127,5 +144,14 @@ int main(int argc, char** argv)
     }
     print_num("d_rupture", s.d_rupture);
     std::printf("\"status\": \"%s\"}\n", status);
+    if (invalid) {
+        std::fprintf(stderr,
+                     "liquid-bridge: no valid toroidal bridge for these inputs (status %s: %s); "
+                     "no force printed\n",
+                     status,
+                     s.status == kPinched ? "the neck closes before the rupture distance"
+                                          : "the volume is beyond the pendular range of the model");
+        return 3;
+    }
     return 0;
 }

@@ -76,7 +76,9 @@ def angular_spectrum(
     return 2 * np.abs(c), 2 * np.sqrt(sigma2 / n_theta), f
 
 
-def _polar_bins(frame: ParticleFrame, species: SpeciesSpec, geometry: DrumGeometry, n_theta: int):
+def _polar_bins(
+    frame: ParticleFrame, species: SpeciesSpec, geometry: DrumGeometry, n_theta: int, m_max: int
+):
     """Weights, large mask, bed centroid, angular bin and rho = r / R(theta) per particle."""
     xz = geometry.project(frame.pos)
     w = species.weights(frame)
@@ -94,15 +96,21 @@ def _polar_bins(frame: ParticleFrame, species: SpeciesSpec, geometry: DrumGeomet
         raise OptionError(
             f"pattern classification needs particles in every one of {n_theta} directions "
             f"around the bed centroid; the bed of {frame.n} particles is too sparse"
-            + _fewer_bins_hint(n_theta)
+            + _fewer_bins_hint(n_theta, m_max)
         )
     return w, large, c, tb, r / R[tb]
 
 
-def _fewer_bins_hint(n_theta: int) -> str:
+def _fewer_bins_hint(n_theta: int, m_max: int) -> str:
+    least = 2 * m_max + 1
+    if n_theta > least:
+        return (
+            f" ({n_theta} angular bins; 'drumpost pattern --n-theta' allows down to "
+            f"2 x --m-max + 1 = {least})"
+        )
     return (
-        f" ({n_theta} angular bins; 'drumpost pattern' allows fewer with --n-theta, down to "
-        "2 x --m-max + 1)"
+        f" ({n_theta} angular bins, the fewest for modes up to {m_max}; 'drumpost pattern' "
+        "allows fewer bins only with a smaller --m-max)"
     )
 
 
@@ -120,7 +128,7 @@ def _classify(
         raise OptionError(
             f"--n-theta ({n_theta}) must be at least 2 x --m-max + 1 ({2 * m_max + 1})"
         )
-    w, large, c, tb, rho = _polar_bins(frame, species, geometry, n_theta)
+    w, large, c, tb, rho = _polar_bins(frame, species, geometry, n_theta, m_max)
     spectra, noises = [], []
     for lo, hi in zip(ring_edges[:-1], ring_edges[1:]):
         sel = (rho >= lo) & (rho < hi)
@@ -131,7 +139,7 @@ def _classify(
     if not spectra:
         raise OptionError(
             "no ring of the pattern analysis has particles in every angular bin"
-            + _fewer_bins_hint(n_theta)
+            + _fewer_bins_hint(n_theta, m_max)
         )
     P = np.mean(spectra, axis=0)
     noise = float(np.mean(noises))

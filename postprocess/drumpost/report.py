@@ -49,7 +49,13 @@ from .report_groups import (
 from .runfolder import RunFolder
 from .runinfo import LogInfo, TimeAxis
 from .runmeta import output_schedule, resolve_radius, run_log
-from .segregation import auto_cell, random_mix_reference, segregation_of_frame
+from .segregation import (
+    PAPER_CELL,
+    auto_cell,
+    random_mix_reference,
+    resolve_cell,
+    segregation_of_frame,
+)
 from .series import CSV_COLUMNS, Series, segregation_series
 from .species import SpeciesSpec
 from .stages import Stages, detect_stages
@@ -80,7 +86,9 @@ class ReportOptions:
     # (with a warning); False: geometry.radius
     radius_from_log: bool = True
     radius_source: str = ""  # set per run: where its radius comes from
-    cell: Optional[float] = 0.02  # None: drum diameter / 25 per run (the paper's ratio)
+    cell_auto: Optional[float] = None  # set per run: the cell --cell auto gives
+    cell: Optional[float] = PAPER_CELL  # None: --cell auto, per run
+    cell_default: bool = False  # the cell is the default, not given (said in errors)
     origin: Tuple[float, float] = (0.0, 0.0)
     dt: Optional[float] = None
     rpm: Optional[float] = None
@@ -154,8 +162,9 @@ def _prepare(run: RunFolder, o: ReportOptions):
     explicit = None if o.radius_from_log else o.geometry.radius
     radius, source = resolve_radius(explicit, log, params, run.particles, o.geometry)
     o = replace(o, geometry=replace(o.geometry, radius=radius), radius_source=source)
-    if o.cell is None:
-        o = replace(o, cell=auto_cell(o.geometry, first_frame(run.particles)))
+    first = first_frame(run.particles)
+    cell = resolve_cell(o.cell, o.geometry, first, o.species, default=o.cell_default)
+    o = replace(o, cell=cell, cell_auto=auto_cell(o.geometry, first))
     return log, ta, output_schedule(log, params, run.particles, run.root), o
 
 
@@ -192,7 +201,13 @@ def _segregation(
         res.problems.append(
             f"only {2 * o.geometry.radius / o.cell:.1f} segregation cells across the drum "
             f"(diameter {2e3 * o.geometry.radius:g} mm, cell {o.cell * 1e3:g} mm): S is coarse; "
-            "for a small preset consider --cell auto"
+            + (
+                f"--cell auto gives {o.cell_auto * 1e3:.3g} mm cells here"
+                if o.cell_auto and o.cell_auto < 0.999 * o.cell
+                else "cells of two large-particle diameters "
+                "(what --cell auto keeps at least) hold few particles; a smaller --cell gives more "
+                "cells with more counting noise"
+            )
         )
     return res
 

@@ -19,7 +19,7 @@ is 0.5 for the paper's 1:1 volume ratio.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Tuple
+from typing import Optional, Tuple
 
 import numpy as np
 
@@ -28,6 +28,11 @@ from .geometry import DrumGeometry
 from .particles import ParticleFrame
 from .species import SpeciesSpec
 
+#: the paper's segregation cell side (m), 20 mm in its 500 mm drum (Gao et al. 2011, Eq. 5-7)
+PAPER_CELL = 0.02
+#: largest segregation grid (cells over the bed's bounding box) before refusing the cell size
+MAX_GRID_CELLS = 1e8
+
 __all__ = [
     "CellStats",
     "cell_stats",
@@ -35,6 +40,7 @@ __all__ = [
     "segregation_of_frame",
     "random_mix_reference",
     "auto_cell",
+    "resolve_cell",
 ]
 
 
@@ -80,6 +86,12 @@ def cell_stats(
         raise OptionError("the segregation index needs at least one particle; the frame is empty")
     if not np.all(np.isfinite(xz)):
         raise OptionError("particle positions contain NaN or inf")
+    span = np.ptp(xz, axis=0) / cell + 2
+    if float(span[0]) * float(span[1]) > MAX_GRID_CELLS:
+        raise OptionError(
+            f"cell {cell:g} m gives a grid of about {span[0]:.3g} x {span[1]:.3g} cells over the "
+            f"bed, more than {MAX_GRID_CELLS:.0e} (memory); the cell is a length in m"
+        )
     ij = np.floor((xz - np.asarray(origin)) / cell).astype(np.int64)
     lo = ij.min(axis=0)
     ij -= lo
@@ -151,6 +163,41 @@ def random_mix_reference(
         perm = rng.permutation(w.size)
         vals.append(cell_stats(xz, w[perm], tr[perm], cell, origin).index())
     return float(np.mean(vals)), float(np.std(vals, ddof=1))
+
+
+def resolve_cell(
+    cell: Optional[float],
+    geometry: DrumGeometry,
+    frame: Optional[ParticleFrame],
+    species: SpeciesSpec,
+    default: bool = False,
+) -> float:
+    """The segregation cell of a run: ``cell`` (m) or, for None (``--cell auto``),
+    :func:`auto_cell`; refused outside [d_small / 4, drum radius] (a cell larger than the
+    radius leaves at most a few cells in the bed, one below a quarter of the small particles'
+    diameter holds at most one particle: both are typically a length given in mm).
+    ``default``: the cell is the default (:data:`PAPER_CELL`), not given by the user."""
+    value = auto_cell(geometry, frame) if cell is None else cell
+    d_small = species.d_small
+    if d_small is None and frame is not None and frame.n:
+        d_small = 2.0 * float(species.radii(frame).min())
+    lo = d_small / 4 if d_small else 0.0
+    if not lo <= value <= geometry.radius:
+        low = (
+            f"{lo:.3g} m (a quarter of the small diameter {d_small * 1e3:.3g} mm)"
+            if d_small
+            else "0 m"
+        )
+        what = (
+            f"the default --cell {value:g} m (the paper's cell, for its 500 mm drum)"
+            if default
+            else f"--cell {value:g} m"
+        )
+        raise OptionError(
+            f"{what} is outside the allowed range {low} to {geometry.radius:.3g} m "
+            "(the drum radius); give --cell auto or a length in m in that range"
+        )
+    return value
 
 
 def auto_cell(geometry: DrumGeometry, frame: ParticleFrame | None = None) -> float:

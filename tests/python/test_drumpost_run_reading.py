@@ -85,19 +85,22 @@ def test_frame_of_another_run_is_refused_naming_file_and_schedule(tmp_path, caps
     csv = run / "S.csv"
     csv.write_text("kept\n")
     before = snapshot(run)
-    assert main(["segregation", str(run), "--csv", str(csv), "--force", "--quiet"]) == 2
+    assert (
+        main(["segregation", str(run), "--csv", str(csv), "--force", "--quiet", "--cell", "auto"])
+        == 2
+    )
     err = capsys.readouterr().err
     assert "particles_136.dump: a frame at step 136 does not belong to this run" in err
     assert "every 100 steps from 0, dt = 4e-05 s (log)" in err
     assert snapshot(run) == before
     out = tmp_path / "rep"
-    assert main(["report", str(run), "-o", str(out), "--no-progress"]) == 2
+    assert main(["report", str(run), "-o", str(out), "--no-progress", "--cell", "auto"]) == 2
     assert "particles_136.dump" in capsys.readouterr().err and not out.exists()
 
 
 def test_frame_beyond_the_rotation_and_disagreeing_run_params_are_refused(tmp_path, capsys):
     run = small_run(tmp_path / "r", [0, 100, 200, 300])
-    (run / "log.liggghts").write_text(log_text(4e-5, 100, n_rot=200))
+    (run / "log.liggghts").write_text(log_text(4e-5, 100, n_rot=200) + "drum: D = 0.04 m\n")
     assert main(["segregation", str(run), "--quiet"]) == 2
     assert "step 300 does not belong" in capsys.readouterr().err
     (run / "particles_300.dump").unlink()

@@ -104,3 +104,38 @@ def test_bad_arguments_fail_naming_the_argument(args, name):
     proc = subprocess.run(cmd, capture_output=True, text=True, check=False)
     assert proc.returncode != 0
     assert name in proc.stderr
+
+
+def _cli(*args: str):
+    import subprocess
+
+    return subprocess.run(
+        [str(evaluator_path()), *args], capture_output=True, text=True, check=False
+    )
+
+
+GOOD = ["--r2", "1e-3", "--gap", "1e-5", "--theta-deg", "10", "--gamma", "0.0209"]
+
+
+def test_invalid_bridge_prints_no_force_and_fails():
+    """V = 1e-6 m^3 between 1 mm spheres (V/R^3 = 1000) is far beyond the pendular range."""
+    proc = _cli("--r1", "1e-3", "--volume", "1e-6", *GOOD)
+    assert proc.returncode == 3
+    import json
+
+    out = json.loads(proc.stdout)
+    assert out["status"] == "volume_too_large"
+    assert out["F_static"] is None and out["F_viscous"] is None
+    assert "no force printed" in proc.stderr
+
+
+def test_equals_form_is_the_same_as_the_separate_value():
+    a = _cli("--r1=1e-3", "--volume=1e-11", *GOOD)
+    b = _cli("--r1", "1e-3", "--volume", "1e-11", *GOOD)
+    assert a.returncode == b.returncode == 0 and a.stdout == b.stdout
+
+
+def test_repeated_option_is_refused():
+    proc = _cli("--r1", "1e-3", "--r1", "2e-3", "--volume", "1e-11", *GOOD)
+    assert proc.returncode == 2 and "--r1: given more than once" in proc.stderr
+    assert proc.stdout == ""

@@ -27,9 +27,13 @@ def floats(text: str, n: int, what: str) -> List[float]:
     return vals
 
 
-def cell_arg(text: str) -> Optional[float]:
-    if text == "auto":
-        return None
+AUTO = "auto"
+
+
+def cell_arg(text: str):
+    """--cell: AUTO or a positive length in m."""
+    if text == AUTO:
+        return AUTO
     try:
         v = float(text)
     except ValueError:
@@ -41,14 +45,24 @@ def cell_arg(text: str) -> Optional[float]:
     return v
 
 
-def cell(a, geo: DrumGeometry, paths: Sequence[Path]) -> float:
-    """--cell value; 'auto' resolved with the drum diameter and the first frame's particles."""
-    if a.cell is not None:
-        return a.cell
-    from ..frames import first_frame
-    from ..segregation import auto_cell
+def cell_option(a) -> Tuple[Optional[float], bool]:
+    """(cell in m or None for auto, True when --cell was not given and the default is used)."""
+    from ..segregation import PAPER_CELL
 
-    return auto_cell(geo, first_frame(paths))
+    if a.cell is None:
+        return PAPER_CELL, True
+    return (None if a.cell == AUTO else a.cell), False
+
+
+def cell(a, geo: DrumGeometry, paths: Sequence[Path]) -> float:
+    """--cell value ('auto' resolved with the drum diameter and the first frame's particles),
+    checked against the drum radius and the small particles (segregation.resolve_cell)."""
+    from ..frames import first_frame
+    from ..segregation import resolve_cell
+
+    value, default = cell_option(a)
+    frame = first_frame(paths) if paths else None
+    return resolve_cell(value, geo, frame, species(a), default=default)
 
 
 def add_species_geometry(p: argparse.ArgumentParser) -> None:
@@ -117,7 +131,7 @@ def add_species_geometry(p: argparse.ArgumentParser) -> None:
     g.add_argument(
         "--cell",
         type=cell_arg,
-        default=0.02,
+        default=None,
         metavar="M|auto",
         help="segregation cell side, m (default 0.02, the paper's Eq. 5-7); 'auto' = drum "
         "diameter / 25 (the paper's ratio) but at least 2 large-particle "

@@ -70,7 +70,8 @@ def run(a) -> int:
         geometry=DrumGeometry(
             axis=a.axis, centre=tuple(c.floats(a.centre, 2, "--centre")), radius=a.radius or 1.0
         ),
-        cell=a.cell,
+        cell=c.cell_option(a)[0],
+        cell_default=c.cell_option(a)[1],
         radius_from_log=a.radius is None,
         origin=c.origin(a),
         dt=a.dt,

@@ -220,6 +220,9 @@ def _aggregate(group: Group) -> EnsembleSeries:
 # --- checks ------------------------------------------------------------------------------------
 
 
+_UNITS = {"revolutions": "rev", "time (s)": "s", "step": "steps"}
+
+
 def _expect(label: str) -> int:
     """Direction the paper finds for the competition stage: +1 dry falls further, -1 wet rises."""
     low = label.lower()
@@ -308,7 +311,7 @@ def _check_plateau(g: GroupFindings) -> Check:
         steady = all(m.stages is not None and m.stages.steady_reached for m in g.members)
         return Check("plateau", g.label, steady, f"no plateau mean: {why}", crit)
     P, w = g.plateau.estimate, g.plateau.window
-    value = f"P = {P.text()} over {w.text()}"
+    value = f"P = {P.text()} over {w.text(_UNITS.get(g.members[0].xlabel, ''))}"
     if P.kind == "time average":
         value += f", τ = {P.tau:.1f} frames, frame fluctuation {P.spread:.3f}"
     else:

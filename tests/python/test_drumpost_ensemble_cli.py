@@ -43,10 +43,10 @@ def members(tmp: Path, label: str, knots, rng, k=3):
 def test_validate_ensembles_resolve_wet_below_dry_and_write_plateaus(tmp_path: Path, capsys):
     rng = np.random.default_rng(7)
     dry, wet = members(tmp_path, "dry", DRY, rng), members(tmp_path, "wet", WET, rng)
-    js = tmp_path / "v.json"
-    assert (
-        main(["validate", "--group", "dry", *dry, "--group", "wet", *wet, "--json", str(js)]) == 0
-    )
+    js, png = tmp_path / "v.json", tmp_path / "v.png"
+    argv = ["validate", "--group", "dry", *dry, "--group", "wet", *wet]
+    assert main([*argv, "--json", str(js), "--plot", str(png)]) == 0
+    assert png.stat().st_size > 5000
     out = capsys.readouterr().out
     assert "resolved: S_wet < S_dry" in out and "member pairs" in out
     res = json.loads(js.read_text())

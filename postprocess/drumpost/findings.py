@@ -16,7 +16,9 @@ A *group* is one setting (label such as ``dry`` or ``wet``): one run, or an ense
   trend, so the SE of its mean is the time-average SE of the residuals about a straight-line fit
   over the stage. The paper: dry falls further (resolved >), wet rises slightly (resolved <). For
   labels with neither word it is informative. Needs 5 frames in [x1, x2).
-- ``wet < dry`` (a group labelled dry and one labelled wet): the plateau means compared.
+- ``wet < dry`` (a group labelled dry and one labelled wet): the plateau means compared. For
+  one run each, the SE is that of the two time averages: it compares these two realisations and
+  does not contain the variability between insertion seeds, which an ensemble's spread does.
 
 Ensembles (>= 2 members; a member with another output schedule is refused with
 :class:`drumpost.ensemble.ScheduleMismatchError`): the plateau is
@@ -382,6 +384,11 @@ def _check_wet_dry(dry: GroupFindings, wet: GroupFindings) -> Check:
         pd = [m.plateau.estimate.mean for m in dry.members if m.plateau]
         below = sum(1 for a in pw for b in pd if a < b)
         value += f"; S_wet < S_dry in {below}/{len(pw) * len(pd)} member pairs"
+    else:
+        value += (
+            "; one run each: the SE is that of the two time averages, without the variability "
+            "between insertion seeds (ensembles: --group)"
+        )
     if c.warnings:
         value += f" (warning: {c.warnings[0]})"
     return Check("wet < dry", run, value=value, criterion=crit, **_verdict(c, -1))

@@ -7,6 +7,7 @@ The numbers come from :mod:`drumpost.findings` (plateaus, verdicts) and
 
 from __future__ import annotations
 
+import math
 from typing import Dict, List, Optional, Sequence, Tuple
 
 from .findings import GroupFindings
@@ -36,7 +37,7 @@ FIGURE_CAPTION = (
 PLATEAU_COLUMNS = [
     "label", "kind", "members", "window_start", "window_end", "window_frames",
     "steady_reached", "mean", "se", "dof", "ci95_low", "ci95_high", "tau_frames",
-    "frame_fluctuation", "member_spread", "warning",
+    "frame_fluctuation", "member_spread", "member_se_rms", "warning",
 ]  # fmt: skip
 
 MEMBER_COLUMNS = [
@@ -99,7 +100,9 @@ def plateau_rows(found: Sequence[GroupFindings]) -> List[Dict]:
         row.update(steady_reached=w.steady_reached, mean=e.mean, se=e.se, dof=e.dof)
         row.update(ci95_low=lo, ci95_high=hi, warning=e.warning or "")
         if e.kind == "ensemble":
+            own = [m.se for m in g.plateau.members.values()]
             row["member_spread"] = e.spread
+            row["member_se_rms"] = math.sqrt(sum(v * v for v in own) / len(own))
         else:
             row.update(tau_frames=e.tau, frame_fluctuation=e.spread)
         rows.append(row)
@@ -147,9 +150,12 @@ def md_plateaus(found: Sequence[GroupFindings], unit: str = "") -> List[str]:
             continue
         e = g.plateau.estimate
         tau = f"{e.tau:.1f}" if e.kind == "time average" else "-"
+        scatter = f"{e.spread:.4f}"
+        if "member_se_rms" in r:
+            scatter += f" (members' own SE {r['member_se_rms']:.4f})"
         md.append(
             f"| {g.label} | {len(g.members)} | {g.plateau.window.text(unit)} | {e.text()} | "
-            f"[{r['ci95_low']:.4f}, {r['ci95_high']:.4f}] | {tau} | {e.spread:.4f} | "
+            f"[{r['ci95_low']:.4f}, {r['ci95_high']:.4f}] | {tau} | {scatter} | "
             f"{e.warning or ''} |"
         )
     return md

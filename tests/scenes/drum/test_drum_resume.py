@@ -349,3 +349,16 @@ def test_chain_killed_and_restarted_finishes_like_one_run(tmp_path):
     again = subprocess.run(chain, cwd=tmp_path, env=env, capture_output=True, text=True, timeout=60)
     assert again.returncode == 0 and "segment" not in again.stdout and "is finished" in again.stdout
     assert _tree_hash(rundir) == before
+
+
+def test_drum_too_small_for_the_counts_stops_with_the_message(tmp_path):
+    """More beads than the half-drum holds: the insertion's message and a clean stop (exit 1,
+    no 'Divide by 0' after it), on the redirected screen and in the run's log."""
+    rundir = tmp_path / "r"
+    rc, text = _run(_cmd("drum_dry", rundir, "-var", "N_small", "2000", "-var", "fill_maxattempt", "50"),
+                    tmp_path)
+    assert rc != 0
+    errors = _error_lines(text)
+    assert len(errors) == 1 and "insertion did not place the exact particle counts" in errors[0]
+    assert "Divide by 0" not in text
+    assert errors[0] in (rundir / "log.liggghts").read_text()

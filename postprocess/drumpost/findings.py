@@ -274,7 +274,7 @@ def _check_fast(g: GroupFindings) -> Check:
     ms = g.members
     ends = [m.stages.x_fast_end for m in ms if m.stages is not None]
     where = f"fast stage ends at {min(ends):.3g}" + (f"..{max(ends):.3g}" if g.ensemble else "")
-    late = [m.label for m in ms if not _first_half(m)]
+    late = [m.label for m in ms if m.stages is not None and not _first_half(m)]
     if late:
         return Check(
             "fast fall",

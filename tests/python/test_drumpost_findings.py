@@ -102,3 +102,13 @@ def test_ensembles_of_one_setting_are_not_resolved():
     rng = np.random.default_rng(44)
     _, checks = paper_checks([ensemble("dry", DRY, rng), ensemble("wet", DRY, rng)])
     assert by_key(checks)[("wet < dry", "dry vs wet")].result == "not resolved"
+
+
+def test_ensemble_member_too_short_for_stages_leaves_the_others_to_decide():
+    rng = np.random.default_rng(45)
+    dry = ensemble("dry", DRY, rng)
+    short = series("dry_short", DRY, rng, 0.008)
+    for row in short.rows[4:]:
+        row["S"] = ""  # same schedule, but 4 frames with S: no stages for this member
+    checks = by_key(qualitative_checks([Group("dry", [*dry.members[:3], short])]))
+    assert checks[("fast fall", "dry")].result != "FAIL"

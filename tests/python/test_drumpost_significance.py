@@ -190,3 +190,16 @@ def test_overlapping_fluctuation_bands_can_still_resolve_the_plateau_means():
     c = compare(time_average(wet), time_average(dry))
     assert c.verdict == RESOLVED_LESS
     assert c.low <= -0.045 <= c.high
+
+
+def test_calibration_benchmark_runs_and_prints_its_tables(capsys):
+    import importlib.util
+    from pathlib import Path
+
+    path = Path(__file__).resolve().parents[2] / "benchmarks" / "significance_calibration.py"
+    spec = importlib.util.spec_from_file_location("significance_calibration", path)
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    assert mod.main(["--draws", "10"]) == 0
+    out = capsys.readouterr().out
+    assert "| 1000 | 0.8 |" in out and "Welch difference" in out

@@ -48,28 +48,26 @@ run_case() {  # $1 = drum_dry | drum_wet
   echo "$case ($preset, np $np): $((end - start)) s wall, outputs in $rundir"
 }
 
-# the newest "drum: progress" line of each running case, when it changes (every 10 s)
-show_progress() {  # $@ = pids to watch
-  local last_dry="" last_wet="" line c p alive=1
-  while [ "$alive" -eq 1 ]; do
-    alive=0
-    for p in "$@"; do kill -0 "$p" 2>/dev/null && alive=1; done
+# the newest complete "drum: progress" line of each running case when it changes, every 10 s
+show_progress() {  # $1 = pid to watch, rest = cases
+  local pid="$1" c line; shift
+  local -A last=()
+  while kill -0 "$pid" 2>/dev/null; do
     sleep 10
-    for c in drum_dry drum_wet; do
-      line="$(grep -a 'drum: progress' "runs/${c}_${preset}.screen" 2>/dev/null | tail -n 1)" || true
-      if [ "$c" = drum_dry ] && [ -n "$line" ] && [ "$line" != "$last_dry" ]; then echo "$c: ${line#drum: }"; last_dry="$line"; fi
-      if [ "$c" = drum_wet ] && [ -n "$line" ] && [ "$line" != "$last_wet" ]; then echo "$c: ${line#drum: }"; last_wet="$line"; fi
+    for c in "$@"; do
+      line="$(grep -a 'drum: progress.* h$' "runs/${c}_${preset}.screen" 2>/dev/null | tail -n 1)" || true
+      if [ -n "$line" ] && [ "$line" != "${last[$c]:-}" ]; then echo "$c: ${line#drum: }"; last[$c]="$line"; fi
     done
   done
 }
 
 if [ "$sequential" -eq 1 ]; then
-  run_case drum_dry & pid=$!; show_progress "$pid"; wait "$pid"
-  run_case drum_wet & pid=$!; show_progress "$pid"; wait "$pid"
+  run_case drum_dry & pid=$!; show_progress "$pid" drum_dry & mon=$!; wait "$pid"; kill "$mon" 2>/dev/null || true
+  run_case drum_wet & pid=$!; show_progress "$pid" drum_wet & mon=$!; wait "$pid"; kill "$mon" 2>/dev/null || true
 else
   run_case drum_dry & pid_dry=$!
   run_case drum_wet & pid_wet=$!
-  show_progress "$pid_dry" "$pid_wet" & pid_mon=$!
+  show_progress "$$" drum_dry drum_wet & pid_mon=$!
   status=0
   wait "$pid_dry" || status=1
   wait "$pid_wet" || status=1

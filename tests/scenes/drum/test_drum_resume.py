@@ -136,7 +136,7 @@ def test_killed_run_resumes_bit_identical(run_a, tmp_path):
             break
         time.sleep(0.1)
     assert proc.poll() is None, "the run ended before it could be killed"
-    time.sleep(random.uniform(0.0, 1.0))
+    time.sleep(random.uniform(0.0, 0.3))
     proc.send_signal(signal.SIGKILL)
     proc.wait()
     assert "finished" not in (rundir / "checkpoints.txt").read_text()

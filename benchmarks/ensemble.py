@@ -192,7 +192,7 @@ def cmd_freeze(a) -> int:
     return 0
 
 
-def main(argv: list[str] | None = None) -> int:
+def parser() -> argparse.ArgumentParser:
     ap = argparse.ArgumentParser(
         description=__doc__.split("\n")[0],
         epilog=__doc__.split("\n", 2)[2],
@@ -266,7 +266,11 @@ def main(argv: list[str] | None = None) -> int:
         help="binary to copy (default $LIGGGHTS_BIN, else build/liggghts)",
     )
     p.set_defaults(func=cmd_freeze)
-    a = ap.parse_args(argv)
+    return ap
+
+
+def main(argv: list[str] | None = None) -> int:
+    a = parser().parse_args(argv)
     try:
         return a.func(a)
     except (StudyError, ConfigError) as e:

@@ -49,24 +49,18 @@ def _z_panel(ax, sums: list[SettingSummary], ref) -> None:
     ax.grid(True, which="both", alpha=0.3)
 
 
-def figure(sums: list[SettingSummary], path: Path, title: str) -> None:
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    ref = next((s for s in sums if s.row["within_1se"] == "reference"), None)
-    fig, (ax, axz, ax2) = plt.subplots(
-        1, 3, figsize=(17, 5.0), gridspec_kw={"width_ratios": [1.2, 0.8, 1.1]}
-    )
+def _cost_panel(ax, sums: list[SettingSummary], ref) -> None:
+    """Steady-S difference to the reference (± SE of the difference) against CPU time."""
     for s in sums:
         r = s.row
         mk, c = _style(s)
+        x = r["cpu_s_mean"] / 60.0
+        xerr = r["cpu_s_se"] / 60.0 if np.isfinite(r["cpu_s_se"]) else None
         ax.errorbar(
-            r["cpu_s_mean"] / 60.0,
+            x,
             r["dS_steady"],
             yerr=r["dS_steady_se"],
-            xerr=(r["cpu_s_se"] / 60.0 if np.isfinite(r["cpu_s_se"]) else None),
+            xerr=xerr,
             fmt=mk,
             color=c,
             ms=8,
@@ -77,11 +71,7 @@ def figure(sums: list[SettingSummary], path: Path, title: str) -> None:
         label = f"{r['dt_over_tcrit']:g} t_crit, k_n x {r['kn_factor']:g}  (n={r['members']}"
         label += ")" if s is ref else f", z_rms {r['z_rms']:.1f})"
         ax.annotate(
-            label,
-            (r["cpu_s_mean"] / 60.0, r["dS_steady"]),
-            fontsize=7,
-            xytext=(6, 4),
-            textcoords="offset points",
+            label, (x, r["dS_steady"]), fontsize=7, xytext=(6, 4), textcoords="offset points"
         )
     if ref is not None and np.isfinite(ref.row["S_steady_se"]):
         se = ref.row["S_steady_se"]
@@ -105,26 +95,44 @@ def figure(sums: list[SettingSummary], path: Path, title: str) -> None:
     )
     ax.grid(True, which="both", alpha=0.3)
     ax.margins(x=0.25)
-    _z_panel(axz, sums, ref)
+
+
+def _curve_panel(ax, sums: list[SettingSummary], ref, title: str) -> None:
+    """Ensemble-mean S(t) per setting, the reference with its ± 1 SE band."""
     for s in sums:
-        mk, c = _style(s)
+        _, c = _style(s)
         g, m, se = s.stats.series.x, s.stats.series.mean, s.stats.series.se
-        lw = 2.5 if s is ref else 1.0
-        ax2.plot(
+        ls = {1.0: "-", 0.5: "--"}.get(s.setting.kn_factor, ":")
+        ax.plot(
             g,
             m,
             color=c,
-            lw=lw,
-            ls="-" if s.setting.kn_factor == 1.0 else ("--" if s.setting.kn_factor == 0.5 else ":"),
+            lw=2.5 if s is ref else 1.0,
+            ls=ls,
             label=f"{s.setting.fraction:g} t_crit, k_n x {s.setting.kn_factor:g}",
         )
         if s is ref and np.isfinite(se).any():
-            ax2.fill_between(g, m - se, m + se, color=c, alpha=0.25, lw=0, label="reference ± 1 SE")
-    ax2.set_xlabel("revolutions")
-    ax2.set_ylabel("segregation index S (ensemble mean)")
-    ax2.legend(fontsize=7, ncol=2)
-    ax2.set_title(title, fontsize=9)
-    ax2.grid(True, alpha=0.3)
+            ax.fill_between(g, m - se, m + se, color=c, alpha=0.25, lw=0, label="reference ± 1 SE")
+    ax.set_xlabel("revolutions")
+    ax.set_ylabel("segregation index S (ensemble mean)")
+    ax.legend(fontsize=7, ncol=2)
+    ax.set_title(title, fontsize=9)
+    ax.grid(True, alpha=0.3)
+
+
+def figure(sums: list[SettingSummary], path: Path, title: str) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    ref = next((s for s in sums if s.row["within_1se"] == "reference"), None)
+    fig, (ax, axz, ax2) = plt.subplots(
+        1, 3, figsize=(17, 5.0), gridspec_kw={"width_ratios": [1.2, 0.8, 1.1]}
+    )
+    _cost_panel(ax, sums, ref)
+    _z_panel(axz, sums, ref)
+    _curve_panel(ax2, sums, ref, title)
     fig.tight_layout()
     tmp = path.with_name(path.stem + ".tmp.png")
     fig.savefig(tmp, dpi=120)

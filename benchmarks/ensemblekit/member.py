@@ -28,6 +28,9 @@ from typing import Callable
 
 import numpy as np
 
+from drumpost.dumpio import iter_text_frames
+from drumpost.runinfo import parse_log
+
 from .config import Member, Study
 
 D_SMALL = 0.002  # cases/drum_common.in d_small [m]: overlaps are given per d_small
@@ -223,8 +226,6 @@ def parse_run_log(text: str) -> dict:
 def overlaps(rundir: Path) -> tuple[float, float]:
     """Mean and max overlap / d_small of the touching pairs of all pair dumps (dry: column 19,
     delta, cases/include/lsd_wet0.in); NaN if the dumps carry no delta column (wet)."""
-    from drumpost.dumpio import iter_text_frames
-
     total, count, largest = 0.0, 0, 0.0
     for f in sorted(rundir.glob("pairs_*.dump")):
         for fr in iter_text_frames(f):
@@ -244,8 +245,6 @@ def overlaps(rundir: Path) -> tuple[float, float]:
 def write_thermo_csv(log: Path, path: Path) -> dict:
     """The rotation phase's thermo (drumpost.runinfo.parse_log keeps the chain after the last
     reset_timestep) as CSV; returns its means."""
-    from drumpost.runinfo import parse_log
-
     th = parse_log(log).thermo
     cols = {
         "step": "Step",
@@ -275,27 +274,44 @@ def write_thermo_csv(log: Path, path: Path) -> dict:
     }
 
 
-def write_segregation_csv(rundir: Path, path: Path, cell: float | None) -> dict:
-    """S(t) with `drumpost segregation` (geometry and time axis from the run's log)."""
+_SCRIPT = re.compile(r'^drumpost\s*=\s*"([\w.]+):(\w+)"', re.M)
+
+
+def drumpost_command(postprocess: Path) -> list[str]:
+    """`drumpost` of the frozen tree (its postprocess/ folder on PYTHONPATH, entry point from its
+    pyproject.toml), so that the S(t) of every member of a study comes from one version."""
+    m = _SCRIPT.search((postprocess / "pyproject.toml").read_text())
+    if m is None:
+        raise RuntimeError(f"{postprocess / 'pyproject.toml'}: no drumpost entry point")
+    code = (
+        f"import sys; from {m.group(1)} import {m.group(2)}; sys.exit({m.group(2)}(sys.argv[1:]))"
+    )
+    return [sys.executable, "-c", code]
+
+
+def write_segregation_csv(rundir: Path, path: Path, cell: float | None, postprocess: Path) -> dict:
+    """S(t) with the frozen tree's `drumpost segregation` (geometry and time axis from the run's
+    log, cells --cell)."""
     tmp = rundir / "S.csv"
     tmp.unlink(missing_ok=True)
-    drumpost = Path(sys.executable).parent / "drumpost"
-    subprocess.run(
-        [
-            str(drumpost),
-            "segregation",
-            str(rundir),
-            "--csv",
-            str(tmp),
-            "--cell",
-            "auto" if cell is None else repr(cell),
-            "--quiet",
-            "--no-progress",
-        ],
-        check=True,
-        capture_output=True,
-        text=True,
+    args = [
+        "segregation",
+        str(rundir),
+        "--csv",
+        str(tmp),
+        "--cell",
+        "auto" if cell is None else repr(cell),
+        "--quiet",
+        "--no-progress",
+    ]
+    env = dict(os.environ, PYTHONPATH=str(postprocess))
+    proc = subprocess.run(
+        drumpost_command(postprocess) + args, capture_output=True, text=True, env=env
     )
+    if proc.returncode != 0:
+        raise RuntimeError(
+            f"drumpost segregation {rundir} failed: {(proc.stderr or proc.stdout)[-400:]}"
+        )
     shutil.copyfile(tmp, path)
     with open(path) as fh:
         rows = list(csv.DictReader(fh))

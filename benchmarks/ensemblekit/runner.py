@@ -130,7 +130,9 @@ def _collect(
 ) -> dict:
     info = parse_run_log((rundir / "log.liggghts").read_text(errors="replace"))
     resdir.mkdir(parents=True, exist_ok=True)
-    seg = write_segregation_csv(rundir, resdir / "S.csv", study.cell)
+    seg = write_segregation_csv(
+        rundir, resdir / "S.csv", study.cell, frozen.casedir.parent / "postprocess"
+    )
     th = write_thermo_csv(rundir / "log.liggghts", resdir / "thermo.csv")
     ov_mean, ov_max = overlaps(rundir) if m.case == "dry" else (math.nan, math.nan)
     s = m.setting
@@ -174,6 +176,7 @@ def _collect(
         "binary": str(frozen.binary),
         "binary_sha256": frozen.binary_sha256,
         "casedir": str(frozen.casedir),
+        "drumpost": str(frozen.casedir.parent / "postprocess"),
         "command": cmd,
         "host": os.uname().nodename,
         "finished_utc": datetime.now(timezone.utc).isoformat(timespec="seconds"),

@@ -200,12 +200,22 @@ def run_member(
     m: Member, study: Study, frozen: Frozen, paths: Paths, nice: int, log: Log, tick_s: float = 60.0
 ) -> dict:
     rundir, resdir = paths.rundir(m), paths.resdir(m)
-    if rundir.exists():
-        log(f"{m.name}: removing the run folder of an unfinished attempt ({rundir})")
-        shutil.rmtree(rundir)
     if resdir.exists():
         shutil.rmtree(resdir)
     cmd = command(m, study, frozen, rundir, nice)
+    ran = _finished_run(rundir, frozen)
+    if ran is not None:
+        log(
+            f"{m.name}: LIGGGHTS run finished earlier ({rundir / 'run.json'}); collecting its result"
+        )
+        res = _collect(
+            m, study, frozen, rundir, resdir, ran["wall_s"], ran["cpu_s"], ran["command"]
+        )
+        write_json_atomic(resdir / "member.json", res)
+        return res
+    if rundir.exists():
+        log(f"{m.name}: removing the run folder of an unfinished attempt ({rundir})")
+        shutil.rmtree(rundir)
 
     screen = paths.runs / f"{m.name}.screen.txt"
 
@@ -245,9 +255,24 @@ def run_member(
         write_json_atomic(resdir / "member.json", res)
         return res
     shutil.move(str(screen), rundir / "screen.txt")
+    write_json_atomic(
+        rundir / "run.json",
+        {"wall_s": wall, "cpu_s": cpu, "command": cmd, "binary_sha256": frozen.binary_sha256},
+    )
     res = _collect(m, study, frozen, rundir, resdir, wall, cpu, cmd)
     write_json_atomic(resdir / "member.json", res)
     return res
+
+
+def _finished_run(rundir: Path, frozen: Frozen) -> dict | None:
+    """run.json of a LIGGGHTS run that ended normally with this binary (written after its exit,
+    before the result): its result can be collected again without running it again."""
+    try:
+        ran = json.loads((rundir / "run.json").read_text())
+    except (OSError, ValueError):
+        return None
+    done = "drum: done" in (rundir / "log.liggghts").read_text(errors="replace")
+    return ran if done and ran.get("binary_sha256") == frozen.binary_sha256 else None
 
 
 def run_study(

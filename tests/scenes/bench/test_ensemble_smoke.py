@@ -110,6 +110,18 @@ def test_aggregates_list_every_setting_with_the_reference_first(study: Path) -> 
     assert (study / "fig" / "ensemble_smoke_dry.png").stat().st_size > 10_000
 
 
+def test_a_finished_run_whose_result_is_missing_is_collected_without_running_again(
+    study: Path,
+) -> None:
+    res = study / "results" / "smoke" / "dry_f0.2_k1_s1"
+    cpu = _member(study, "dry_f0.2_k1_s1")["cpu_s"]
+    shutil.rmtree(res)
+    out = _run(study).stdout
+    assert "dry_f0.2_k1_s1: LIGGGHTS run finished earlier" in out
+    assert "removing the run folder" not in out
+    assert _member(study, "dry_f0.2_k1_s1")["cpu_s"] == cpu
+
+
 def _processes_writing_into(folder: Path) -> list[int]:
     pids = []
     for proc in Path("/proc").iterdir():
@@ -130,6 +142,7 @@ def test_a_stopped_runner_takes_its_member_along_and_the_member_restarts_cleanly
     before = keep.stat().st_mtime_ns
     shutil.rmtree(study / "results" / "smoke" / "dry_f0.3_k1_s1")
     rundir = study / "runs" / "smoke" / "dry_f0.3_k1_s1"
+    (rundir / "run.json").unlink()  # as if LIGGGHTS had not ended
     log = study / "runs" / "smoke" / "ensemble.log"
     proc = subprocess.Popen(
         _command(study), stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True

@@ -16,31 +16,47 @@ def _style(s: SettingSummary) -> tuple[str, str]:
     return _MARKER.get(s.setting.kn_factor, "D"), _COLOUR.get(s.setting.fraction, "C7")
 
 
+def _plain_log_x(ax) -> None:
+    """Log x axis labelled 3, 10, 30 instead of 3x10^0."""
+    from matplotlib.ticker import FuncFormatter
+
+    ax.set_xscale("log")
+    fmt = FuncFormatter(lambda v, _: f"{v:g}" if f"{v:g}"[0] in "125" else "")
+    ax.xaxis.set_major_formatter(fmt)
+    ax.xaxis.set_minor_formatter(fmt)
+
+
 def _z_panel(ax, sums: list[SettingSummary], ref) -> None:
-    """z_rms (error of S(t) in reference SEs) against CPU time, with the rule's line."""
+    """z_rms (error of S(t) in reference SEs) against CPU time, with the rule's line and each
+    setting's noise level z_null (the z_rms of an identical setting, stats.z_null)."""
     for s in sums:
         if s is ref or not np.isfinite(s.row["z_rms"]):
             continue
         mk, c = _style(s)
-        ax.plot(s.row["cpu_s_mean"] / 60.0, s.row["z_rms"], mk, color=c, ms=8)
+        x = s.row["cpu_s_mean"] / 60.0
+        ax.plot(x, s.row["z_rms"], mk, color=c, ms=8)
+        if np.isfinite(s.row["z_null"]):
+            ax.plot(x, s.row["z_null"], "_", color="dimgrey", ms=16, mew=2)
     ax.axhline(1.0, color="k", lw=1.0)
-    ax.axhline(np.sqrt(2.0), color="grey", lw=1.0, ls="--")
     ax.text(
         0.02, 1.0, " rule: z_rms <= 1", transform=ax.get_yaxis_transform(), va="bottom", fontsize=7
     )
     ax.text(
         0.02,
-        np.sqrt(2.0),
-        " sqrt 2: two ensembles of one setting (mean)",
-        transform=ax.get_yaxis_transform(),
-        va="bottom",
+        0.98,
+        "grey bars: z_null, the z_rms of an identical setting (noise)",
+        transform=ax.transAxes,
+        va="top",
         fontsize=7,
         color="dimgrey",
     )
     if ref is not None:
         ax.axvline(ref.row["cpu_s_mean"] / 60.0, color="C0", lw=0.8, ls=":")
-    ax.set_xscale("log")
-    ax.set_ylim(bottom=0.0)
+    _plain_log_x(ax)
+    ax.set_ylim(
+        bottom=0.0,
+        top=max([2.5] + [1.15 * s.row["z_rms"] for s in sums if np.isfinite(s.row["z_rms"])]),
+    )
     ax.set_xlabel("CPU time per member [min]")
     ax.set_ylabel("z_rms = RMS over t of |mean S - mean S_ref| / SE_ref")
     ax.set_title(
@@ -85,7 +101,7 @@ def _cost_panel(ax, sums: list[SettingSummary], ref) -> None:
             color="dimgrey",
         )
     ax.axhline(0.0, color="k", lw=0.6)
-    ax.set_xscale("log")
+    _plain_log_x(ax)
     ax.set_xlabel("CPU time per member [min] (mean ± SE over the insertion seeds)")
     ax.set_ylabel("steady S − steady S of the reference (± SE of the difference)")
     ax.set_title(

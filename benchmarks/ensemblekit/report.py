@@ -53,7 +53,7 @@ def summarize(study: Study, results: Path, case: str) -> list[SettingSummary]:
                 SettingSummary(case, s, res, SettingStats(member_curves(names, curves), None), {})
             )
     ref = next((x for x in sums if x.setting == study.reference), None)
-    stages = reference_stages(ref.stats.series) if ref and len(ref.members) > 1 else None
+    stages = reference_stages(ref.stats.series) if ref else None
     for x in sums:
         if stages is not None:
             x.stats.plateau = plateau(x.stats.series, stages)
@@ -200,7 +200,8 @@ def markdown_table(sums: list[SettingSummary]) -> str:
             f"{r['dt']:.3g}",
             str(r["members"]),
             f"{_n(r['cpu_s_mean'], '.0f')} ± {_n(r['cpu_s_se'], '.0f')}",
-            f"{_n(r['S_steady_mean'], '.4f')} ± {_n(r['S_steady_se'], '.4f')}",
+            f"{_n(r['S_steady_mean'], '.4f')} ± {_n(r['S_steady_se'], '.4f')}"
+            + (" (one run: SE of its time average)" if r["members"] == 1 else ""),
             "-" if ref else f"{_n(r['dS_steady'], '+.4f')} ± {_n(r['dS_steady_se'], '.4f')}{welch}",
             z,
             "-" if ref else _n(r["z_comb_rms"], ".2f"),

@@ -27,8 +27,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from drumpost.ensemble import EnsembleSeries, aggregate_series
-from drumpost.plateau import Plateau, ensemble_plateau
-from drumpost.significance import Estimate, compare
+from drumpost.plateau import Plateau, ensemble_plateau, plateau_estimate
+from drumpost.significance import compare
 from drumpost.stages import Stages
 
 REV_TOLERANCE = 1e-3  # revolutions: frames of two settings with the same index must agree
@@ -51,9 +51,11 @@ def member_curves(names: list[str], curves: list[np.ndarray]) -> EnsembleSeries:
     )
 
 
-def plateau(series: EnsembleSeries, stages: Stages | None) -> Plateau | None:
+def plateau(series: EnsembleSeries, stages: Stages | None) -> Plateau:
+    """Steady S over the stages' window: ensemble mean ± SE across members, or for one member
+    its time average with the SE of a time average (drumpost.significance.time_average)."""
     if len(series.members) < 2:
-        return None
+        return plateau_estimate(series.x, series.values[0], stages)
     return ensemble_plateau(series.members, series.x, series.values, stages)
 
 
@@ -103,10 +105,9 @@ def errors_against(s: SettingStats, ref: SettingStats) -> Errors:
     z_rms = float(np.sqrt(np.mean(z[ok] ** 2))) if ok.any() else math.nan
     zc_rms = float(np.sqrt(np.mean(zc[ok] ** 2))) if ok.any() else math.nan
     zn = z_null(len(r.members), len(a.members))
-    if ref.plateau is None:
+    if ref.plateau is None or s.plateau is None:
         return Errors(z_rms, zc_rms, zn, math.nan, math.nan, "", "n/a", "n/a")
-    est = s.plateau.estimate if s.plateau else _single(a, ref.plateau)
-    c = compare(est, ref.plateau.estimate)
+    c = compare(s.plateau.estimate, ref.plateau.estimate)
     if not math.isfinite(z_rms):
         within = noise = "n/a"
     else:
@@ -115,14 +116,6 @@ def errors_against(s: SettingStats, ref: SettingStats) -> Errors:
             "n/a" if not math.isfinite(zn) else ("yes" if z_rms <= zn and not c.resolved else "no")
         )
     return Errors(z_rms, zc_rms, zn, c.difference, c.se, c.describe("S", "S_ref"), within, noise)
-
-
-def _single(series: EnsembleSeries, ref: Plateau) -> Estimate:
-    """One member: its mean over the reference's window, with no SE (exact)."""
-    mask = (series.x >= ref.window.start - REV_TOLERANCE) & (
-        series.x <= ref.window.end + REV_TOLERANCE
-    )
-    return Estimate.exact(float(np.nanmean(series.values[0, mask])))
 
 
 def mean_se(values: list[float]) -> tuple[float, float]:

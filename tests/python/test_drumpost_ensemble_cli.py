@@ -57,6 +57,20 @@ def test_validate_ensembles_resolve_wet_below_dry_and_write_plateaus(tmp_path: P
     assert checks[("wet < dry", "dry vs wet")] == "pass"
 
 
+def test_validate_compares_an_ensemble_mean_with_a_reference_curve(tmp_path: Path):
+    rng = np.random.default_rng(6)
+    wet = members(tmp_path, "wet", WET, rng, k=4)
+    ref = tmp_path / "ref.csv"  # the constructed curve itself, 0.01 higher
+    ref.write_text("# test data\nrevolutions,S\n" + "".join(
+        f"{x},{np.interp(x, *zip(*WET)) + 0.01}\n" for x in X[10::10]))  # fmt: skip
+    js = tmp_path / "v.json"
+    argv = ["validate", "--group", "wet", *wet, "--reference", f"wet={ref}", "--json", str(js)]
+    assert main(argv) == 0
+    r = json.loads(js.read_text())["references"][0]
+    # members: noise 0.008 per frame and offsets 0.004 per member, averaged over 4 members
+    assert r["run"] == "wet" and abs(r["rms_difference"] - 0.01) < 0.006
+
+
 def test_validate_refuses_an_ensemble_member_with_another_output_schedule(tmp_path, capsys):
     rng = np.random.default_rng(8)
     good = members(tmp_path, "dry", DRY, rng, k=2)

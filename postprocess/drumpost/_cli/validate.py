@@ -33,7 +33,7 @@ def add_args(p: argparse.ArgumentParser) -> None:
         "--reference",
         action="append",
         metavar="[LABEL=]CSV",
-        help="reference curve for the run LABEL (repeatable)",
+        help="reference curve for the run or ensemble LABEL (repeatable)",
     )
     p.add_argument("--tol-s0", type=float, default=0.05, help="tolerance of S0 about 0.5")
     p.add_argument("--json", help="write the results as JSON")
@@ -76,7 +76,22 @@ def _runs(a) -> Tuple[List[Series], List[Group]]:
     return runs, [Group(r.label, [r]) for r in single] + groups
 
 
+def _ensemble_means(found) -> List[Series]:
+    """The ensembles' mean S(t) as series labelled by the group (for --reference)."""
+    out = []
+    for g in found:
+        if g.ensemble and g.series is not None:
+            e = g.series
+            key = {"revolutions": "revolutions", "time (s)": "time"}.get(g.members[0].xlabel)
+            rows = [{"step": int(st), "S": float(m)} for st, m in zip(e.steps, e.mean)]
+            for row, xx in zip(rows, e.x if key else ()):
+                row[key] = float(xx)
+            out.append(Series(g.label, rows))
+    return out
+
+
 def _references(a, runs: List[Series], result: Dict) -> Dict:
+    """--reference [LABEL=]CSV against a run or an ensemble's mean curve (LABEL = group)."""
     from ..validate import compare_to_reference, read_reference
 
     refs = {}
@@ -137,7 +152,7 @@ def run(a) -> int:
         "plateaus": plateau_rows(found),
         "references": [],
     }
-    refs = _references(a, runs, result)
+    refs = _references(a, runs + _ensemble_means(found), result)
     _print(checks, found)
     for r in result["references"]:
         print(

@@ -9,8 +9,9 @@ A *group* is one setting (label such as ``dry`` or ``wet``): one run, or an ense
   first frame is the constructed initial state).
 - ``fast fall``: share q = (S0 - S(x1)) / (S0 - P) of the total drop removed by the fast stage,
   with P the plateau mean; passes when q > 0.5 is resolved and the stage ends in the first half of
-  the record. SE of q by propagation: sqrt(σ² + q² SE_P²) / (S0 - P), σ the frame fluctuation in
-  the plateau window (the noise of the single frame at x1), degrees of freedom those of SE_P.
+  the record (for an ensemble: the stage of the ensemble-mean curve). SE of q by propagation:
+  sqrt(σ² + q² SE_P²) / (S0 - P), σ the frame fluctuation in the plateau window (the noise of the
+  single frame at x1), degrees of freedom those of SE_P.
 - ``plateau``: the steady state is reached (stage rule 6); value: P ± SE over the window.
 - ``competition stage``: the mean of S over [x1, x2) against the plateau mean. The stage has a
   trend, so the SE of its mean is the time-average SE of the residuals about a straight-line fit
@@ -269,21 +270,27 @@ def _first_half(m: MemberFindings) -> bool:
     return m.stages is not None and m.stages.x_fast_end <= m.x[0] + 0.5 * (m.x[-1] - m.x[0])
 
 
+def _late(g: GroupFindings, late: List[str]) -> bool:
+    """The fast stage ends after the first half: one run's, or the ensemble-mean curve's."""
+    if not g.ensemble:
+        return bool(late)
+    st = g.plateau.stages if g.plateau is not None else None
+    if st is None:
+        return len(late) > len(g.members) / 2
+    x = g.series.x
+    return st.x_fast_end > x[0] + 0.5 * (x[-1] - x[0])
+
+
 def _check_fast(g: GroupFindings) -> Check:
     crit = "> 50 % of S0 - P removed in the fast stage (resolved), ending in the first half"
     ms = g.members
     ends = [m.stages.x_fast_end for m in ms if m.stages is not None]
     where = f"fast stage ends at {min(ends):.3g}" + (f"..{max(ends):.3g}" if g.ensemble else "")
     late = [m.label for m in ms if m.stages is not None and not _first_half(m)]
-    if late:
-        return Check(
-            "fast fall",
-            g.label,
-            False,
-            f"{where}: after the first half of the record"
-            + (f" ({', '.join(late)})" if g.ensemble else ""),
-            crit,
-        )
+    if g.ensemble and late:
+        where += f" ({len(late)}/{len(ms)} members after the first half of the record)"
+    if _late(g, late):
+        return Check("fast fall", g.label, False, f"{where}: after the first half", crit)
     if g.fast_share is None:
         notes = [v for m in ms for v in m.notes.values()]
         no_drop = any("no drop" in v for v in notes)

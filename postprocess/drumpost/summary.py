@@ -53,8 +53,8 @@ def _md_segregation(results: List) -> List[str]:
         "",
         "## Segregation index",
         "",
-        "| run | frames | time/rev source | S first | S last | plateau S_ss | end of fast "
-        "mixing | steady from | steady reached | S of a random mix |",
+        "| run | frames | time/rev source | S first | S last | S_ss (median of last 20 %) | "
+        "end of fast mixing | steady from | steady reached | S of a random mix |",
         "|---|---|---|---|---|---|---|---|---|---|",
     ]
     for r in results:

@@ -29,6 +29,7 @@
 
 #include <cmath>
 #include <limits>
+#include "kernels/contact_geometry.h"
 
 namespace wetdem {
 namespace timestep {
@@ -83,35 +84,10 @@ inline double viscous_bridge_dashpot(double mu, double Rstar, double d_min)
     return 6.0 * kPi * mu * Rstar * Rstar / d_min;
 }
 
-// Effective radius R* = ri rj / (ri + rj); rj <= 0 means a wall (R* = ri).
-inline double effective_radius(double ri, double rj)
-{
-    return rj > 0.0 ? ri * rj / (ri + rj) : ri;
-}
-
-// Effective mass m* = mi mj / (mi + mj); mj <= 0 means a wall (infinite mass, m* = mi).
-inline double effective_mass(double mi, double mj)
-{
-    return mj > 0.0 ? mi * mj / (mi + mj) : mi;
-}
-
-// Smallest inertias the contact elements act on, for solid spheres (I = 2/5 m r^2), given
-// ai = mi ri^2 and aj = mj rj^2 (aj <= 0: wall):
-//  tangential: the contact points of two free spheres respond to F_t with
-//              1/m_t = 1/mi + 1/mj + ri^2/Ii + rj^2/Ij = (7/2)/m*       ->  m_t = (2/7) m*
-//  rolling and twisting: a torque couple M on i, -M on j changes w_i - w_j at the rate
-//              M (1/Ii + 1/Ij)                                         ->  I = (2/5) J,
-//              J = ai aj/(ai + aj) (wall: ai).
-// The rolling value is the free-rotation inertia, the smallest one the rolling spring can meet
-// (a sticking tangential spring raises it to (7/5) J, the value the rolling dashpot of
-// kernels/rolling_lsd.h is scaled with), so the rolling step below is conservative.
-inline double tangential_mass(double meff) { return meff * (2.0 / 7.0); }
-
-inline double couple_inertia(double ai, double aj)
-{
-    const double J = aj > 0.0 ? ai * aj / (ai + aj) : ai;
-    return 0.4 * J;
-}
+// R*, m* and the inertias of the elements: kernels/contact_geometry.h (rj, mj <= 0: a wall).
+using geometry::effective_mass;
+using geometry::effective_radius;
+using geometry::tangential_mass;
 
 // Neighbour-list travel: with a skin s [m] and the list rebuilt when needed, checked every
 // `check_every` steps, two surfaces approaching at v_rel [m/s] must not close more than the

@@ -1,20 +1,13 @@
 // Shared pieces of the four-equation linear spring-dashpot-slider model (Gao et al. 2011, §2.1, Fig. 1):
 // small 3-vector helpers, the objective update of a spring history in the contact plane, the
-// Coulomb-type slider, and the effective masses / inertias that the default dampings use.
+// Coulomb-type slider and the contact stamp. (R*, m*, J and the inertia factors of the
+// elements: kernels/contact_geometry.h.)
 // Plain C++14, no LIGGGHTS types; every function is inline and allocation-free.
 #ifndef WETDEM_KERNELS_LSD_COMMON_H
 #define WETDEM_KERNELS_LSD_COMMON_H
 
 #include <cmath>
-
-// Force inlining of the per-contact step functions into the contact loop (GCC/Clang); the
-// compiler's size heuristics otherwise keep them out of line (measured: -3 % instructions on a
-// dense bed for the adapters, see docs/contact-model-lsd.md "Speed").
-#if defined(__GNUC__)
-#define WETDEM_HOT_INLINE inline __attribute__((always_inline))
-#else
-#define WETDEM_HOT_INLINE inline
-#endif
+#include "kernels/inline.h"
 
 namespace wetdem {
 namespace lsd {
@@ -129,37 +122,6 @@ WETDEM_HOT_INLINE bool contact_continues(double stamp, double now)
 {
   return std::fabs(stamp - now - 1.5) <= 0.5;
 }
-
-// Effective masses and inertias of a contact between solid spheres (I = 2/5 m r^2) i and j.
-// A wall is j with infinite mass and radius: pass mj = 0 to mean "infinite".
-struct SphereContactInertia {
-  double meff;   // m* = mi mj / (mi + mj) [kg]
-  double J;      // J = (mi ri^2)(mj rj^2) / (mi ri^2 + mj rj^2) [kg m^2]
-};
-
-inline SphereContactInertia sphere_contact_inertia(double mi, double ri, double mj, double rj)
-{
-  SphereContactInertia c;
-  const double ai = mi * ri * ri;
-  if (mj == 0.0) {
-    c.meff = mi;
-    c.J = ai;
-  } else {
-    const double aj = mj * rj * rj;
-    c.meff = mi * mj / (mi + mj);
-    c.J = ai * aj / (ai + aj);
-  }
-  return c;
-}
-
-// Inertia factors in units of J for solid spheres:
-//   tangential: m_t = (1/mi + 1/mj + ri^2/Ii + rj^2/Ij)^-1 = (2/7) m*     (sticking contact point)
-//   rolling:    I_r = ((Ii + mi ri^2)^-1 + (Ij + mj rj^2)^-1)^-1 = (7/5) J  (Ai et al. 2011,
-//               Powder Technol. 206:269, damping of the EPSD rolling model)
-//   twisting:   I_tw = (1/Ii + 1/Ij)^-1 = (2/5) J                           (spin about the normal)
-constexpr double kTangentialMassFactor = 2.0 / 7.0;   // m_t / m*
-constexpr double kRollingInertiaFactor = 7.0 / 5.0;   // I_r / J
-constexpr double kTwistingInertiaFactor = 2.0 / 5.0;  // I_tw / J
 
 }  // namespace lsd
 }  // namespace wetdem

@@ -28,6 +28,7 @@
 #define WETDEM_KERNELS_ROLLING_LSD_H
 
 #include <cmath>
+#include "kernels/contact_geometry.h"
 #include "kernels/lsd_common.h"
 
 namespace wetdem {
@@ -51,11 +52,11 @@ struct RollingLSD {
     c.mu_r = mu_r;
     c.kr_R2 = c_r * mu_r * mu_r * kn;
     c.inv_kr_R2 = mu_r > 0.0 ? 1.0 / c.kr_R2 : 0.0;
-    c.gr_RsqrtJ = 2.0 * zeta_r * std::sqrt(c.kr_R2 * lsd::kRollingInertiaFactor);
+    c.gr_RsqrtJ = 2.0 * zeta_r * std::sqrt(c.kr_R2 * geometry::kRollingInertiaFactor);
     c.mu_tw = mu_tw;
     c.ktw_R2 = c_tw * mu_tw * mu_tw * kn;
     c.inv_ktw_R2 = mu_tw > 0.0 ? 1.0 / c.ktw_R2 : 0.0;
-    c.gtw_RsqrtJ = 2.0 * zeta_tw * std::sqrt(c.ktw_R2 * lsd::kTwistingInertiaFactor);
+    c.gtw_RsqrtJ = 2.0 * zeta_tw * std::sqrt(c.ktw_R2 * geometry::kCoupleInertiaFactor);
     return c;
   }
 

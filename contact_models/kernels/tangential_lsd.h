@@ -17,6 +17,7 @@
 #define WETDEM_KERNELS_TANGENTIAL_LSD_H
 
 #include <cmath>
+#include "kernels/contact_geometry.h"
 #include "kernels/lsd_common.h"
 
 namespace wetdem {
@@ -35,7 +36,7 @@ struct TangentialLSD {
     c.kt = kt;
     c.inv_kt = 1.0 / kt;
     c.mu = mu;
-    c.gamma_per_sqrtm = 2.0 * zeta_t * std::sqrt(kt * lsd::kTangentialMassFactor);
+    c.gamma_per_sqrtm = 2.0 * zeta_t * std::sqrt(kt * geometry::kTangentialMassFactor);
     return c;
   }
 

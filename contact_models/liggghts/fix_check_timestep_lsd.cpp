@@ -1,7 +1,7 @@
 // fix check/timestep/lsd: see fix_check_timestep_lsd.h and docs/stability.md.
-// The critical steps are those of kernels/critical_timestep.h; the coefficients are built with
-// the same kernel structs (NormalLSD, TangentialLSD, RollingLSD) and the same property names and
-// defaults as the adapters in detail/*_model_lsd_impl.h, so that what is checked is what runs.
+// The critical steps are those of kernels/critical_timestep.h and kernels/lsd_timestep.h; the
+// lsd coefficients are read and built by the same functions as the adapters'
+// (detail/lsd_properties.h, kernels/lsd_coefficients.h), so that what is checked is what runs.
 #include "fix_check_timestep_lsd.h"
 
 #include <algorithm>
@@ -28,10 +28,11 @@
 #include "update.h"
 
 #include "detail/check_timestep_default.h"
+#include "detail/lsd_properties.h"
+#include "kernels/contact_geometry.h"
 #include "kernels/critical_timestep.h"
-#include "kernels/normal_lsd.h"
-#include "kernels/rolling_lsd.h"
-#include "kernels/tangential_lsd.h"
+#include "kernels/lsd_coefficients.h"
+#include "kernels/lsd_timestep.h"
 
 using namespace LAMMPS_NS;
 using namespace FixConst;
@@ -45,15 +46,6 @@ const char *const kStyle = "check/timestep/lsd";
 const char *const kBridgeModel = "liquid_bridge";
 const char *const kBridgeViscosity = "fluidViscosity";          // scalar [Pa s]
 const char *const kBridgeDmin = "minSeparationDistance";        // scalar [m]
-
-// A peratomtypepair fix property/global, or NULL if the input defines none.
-FixPropertyGlobal *pair_property(Modify *modify, const char *name, int ntypes, const char *caller)
-{
-  return static_cast<FixPropertyGlobal *>(
-      modify->find_fix_property(name, "property/global", "peratomtypepair", ntypes, ntypes, caller, false));
-}
-
-double pair_value(FixPropertyGlobal *p, int i, int j) { return p->compute_array(i - 1, j - 1); }
 
 FixPropertyGlobal *scalar_property(Modify *modify, const char *name, const char *caller)
 {
@@ -239,132 +231,133 @@ void FixCheckTimestepLSD::gather_type_stats()
    terms of one contact-model instance: the pair style (wall_fix == NULL) or one fix wall/gran
 ------------------------------------------------------------------------- */
 
-void FixCheckTimestepLSD::add_contact_terms(Fix *wall_fix, bool is_pair_style)
+namespace {
+
+// The contact-model instance and which of the pack's models it uses.
+struct ContactInstance {
+  PairGran *pg = NULL;       // the pair style, or
+  FixWallGran *fwg = NULL;   // one fix wall/gran
+  bool lsd = false;          // model lsd (with tangential lsd and rolling_friction lsd)
+  bool bridge = false;       // cohesion liquid_bridge
+};
+
+ContactInstance contact_instance(Force *force, Fix *wall_fix, bool is_pair_style)
 {
-  PairGran *pg = NULL;
-  FixWallGran *fwg = NULL;
-  if (is_pair_style) pg = static_cast<PairGran *>(force->pair_match("gran", 1));
-  else fwg = static_cast<FixWallGran *>(wall_fix);
-  if (!pg && !fwg) return;
+  ContactInstance c;
+  if (is_pair_style) c.pg = static_cast<PairGran *>(force->pair_match("gran", 1));
+  else c.fwg = static_cast<FixWallGran *>(wall_fix);
+  if (!c.pg && !c.fwg) return c;
   auto match = [&](const char *kind, const char *name) {
-    return pg ? pg->contact_match(kind, name) : fwg->contact_match(kind, name);
+    return c.pg ? c.pg->contact_match(kind, name) : c.fwg->contact_match(kind, name);
   };
-  if (!match("normal", "lsd")) return;
-  // an unknown model name maps to id 0 (= "off") in LIGGGHTS' factory: test "off" first
-  const bool tangential = !match("tangential", "off") && match("tangential", "lsd");
-  const bool rolling = !match("rolling_friction", "off") && match("rolling_friction", "lsd");
-  const bool bridge = !match("cohesion", "off") && match("cohesion", kBridgeModel);
+  // an unknown model name maps to id 0 (= "off") in LIGGGHTS' factory: test "off" first; the
+  // three lsd keywords come together (detail/lsd_coupling.h)
+  c.lsd = match("normal", "lsd");
+  c.bridge = c.lsd && !match("cohesion", "off") && match("cohesion", kBridgeModel);
+  return c;
+}
 
-  const int nt = ntypes_;
-  const char *caller = kStyle;
-  FixPropertyGlobal *kn = pair_property(modify, "kn", nt, caller);
-  FixPropertyGlobal *e = pair_property(modify, "coefficientRestitution", nt, caller);
-  if (!kn || !e)
-    error->all(FLERR, "fix check/timestep/lsd: model lsd needs fix property/global kn and "
-               "coefficientRestitution (peratomtypepair)");
-  FixPropertyGlobal *mu_s = tangential ? pair_property(modify, "coefficientFriction", nt, caller) : NULL;
-  FixPropertyGlobal *kt = tangential ? pair_property(modify, "kt", nt, caller) : NULL;
-  FixPropertyGlobal *zt = tangential ? pair_property(modify, "coefficientTangentialViscousDamping", nt, caller) : NULL;
-  FixPropertyGlobal *mu_r = rolling ? pair_property(modify, "coefficientRollingFriction", nt, caller) : NULL;
-  FixPropertyGlobal *mu_tw = rolling ? pair_property(modify, "coefficientTwistingFriction", nt, caller) : NULL;
-  FixPropertyGlobal *c_r = rolling ? pair_property(modify, "coeffRollingStiffness", nt, caller) : NULL;
-  FixPropertyGlobal *c_tw = rolling ? pair_property(modify, "coeffTwistingStiffness", nt, caller) : NULL;
-  FixPropertyGlobal *z_r = rolling ? pair_property(modify, "coefficientRollingViscousDamping", nt, caller) : NULL;
-  FixPropertyGlobal *z_tw = rolling ? pair_property(modify, "coefficientTwistingViscousDamping", nt, caller) : NULL;
-
-  double mu_b = 0.0, dmin_b = 0.0;
-  if (bridge) {
-    FixPropertyGlobal *pm = scalar_property(modify, kBridgeViscosity, caller);
-    FixPropertyGlobal *pd = scalar_property(modify, kBridgeDmin, caller);
-    mu_b = mu_user_ >= 0.0 ? mu_user_ : (pm ? pm->compute_scalar() : -1.0);
-    dmin_b = dmin_user_ > 0.0 ? dmin_user_ : (pd ? pd->compute_scalar() : -1.0);
-    if (mu_b < 0.0 || !(dmin_b > 0.0)) {
-      char msg[400];
-      snprintf(msg, sizeof msg, "fix %s: cohesion %s is used but its viscosity (%s) and clamp "
-               "distance (%s) were not found; give them to the check with the keywords "
-               "viscosity and d_min", kStyle, kBridgeModel, kBridgeViscosity, kBridgeDmin);
-      error->all(FLERR, msg);
-    }
-  }
-
-  // (i, j) pairs to check: particle types present x (particle types present | wall types)
+// (i, j) pairs to check: particle types present x (particle types present | wall types)
+std::vector<std::pair<int, int> > pairs_to_check(const ContactInstance &c,
+                                                 const std::vector<int> &present, int nt)
+{
   std::vector<std::pair<int, int> > pairs;
-  std::vector<int> present;
-  for (int t = 1; t <= nt; ++t)
-    if (stats_[t].count > 0.0) present.push_back(t);
-  if (pg) {
+  if (c.pg) {
     for (size_t a = 0; a < present.size(); ++a)
       for (size_t b = a; b < present.size(); ++b) pairs.push_back(std::make_pair(present[a], present[b]));
+    return pairs;
+  }
+  std::vector<int> wtypes;
+  if (c.fwg->is_mesh_wall()) {
+    for (int k = 0; k < c.fwg->n_meshes(); ++k) wtypes.push_back(c.fwg->mesh_list()[k]->atomTypeWall());
   } else {
-    std::vector<int> wtypes;
-    if (fwg->is_mesh_wall()) {
-      for (int k = 0; k < fwg->n_meshes(); ++k) wtypes.push_back(fwg->mesh_list()[k]->atomTypeWall());
-    } else {
-      wtypes.push_back(fwg->atom_type_wall());
-    }
-    std::sort(wtypes.begin(), wtypes.end());
-    wtypes.erase(std::unique(wtypes.begin(), wtypes.end()), wtypes.end());
-    for (int ti : present)
-      for (int tw : wtypes)
-        if (tw >= 1 && tw <= nt) pairs.push_back(std::make_pair(ti, tw));
+    wtypes.push_back(c.fwg->atom_type_wall());
   }
+  std::sort(wtypes.begin(), wtypes.end());
+  wtypes.erase(std::unique(wtypes.begin(), wtypes.end()), wtypes.end());
+  for (int ti : present)
+    for (int tw : wtypes)
+      if (tw >= 1 && tw <= nt) pairs.push_back(std::make_pair(ti, tw));
+  return pairs;
+}
 
-  const double nktv2p = force->nktv2p;
-  for (const auto &pr : pairs) {
+}  // namespace
+
+void FixCheckTimestepLSD::add_contact_terms(Fix *wall_fix, bool is_pair_style)
+{
+  const ContactInstance c = contact_instance(force, wall_fix, is_pair_style);
+  if (!c.lsd) return;
+
+  // the coefficients the adapters run with: the same reader and builders
+  PropertyRegistry registry(lmp);
+  const int nreg = registry.max_type();
+  const std::vector<wetdem::LsdPairCoefficients> coeff = wetdem_liggghts::map_pairs<wetdem::LsdPairCoefficients>(
+      wetdem_liggghts::read_lsd_properties(lmp, registry, wetdem_liggghts::kLsdAll),
+      [](const wetdem::LsdPairProperties &p) { return wetdem::lsd_pair_coefficients(p); });
+
+  double mu_b = 0.0, dmin_b = 0.0;
+  if (c.bridge) bridge_parameters(mu_b, dmin_b);
+
+  std::vector<int> present;
+  for (int t = 1; t <= ntypes_; ++t)
+    if (stats_[t].count > 0.0) present.push_back(t);
+  const bool wall = (c.fwg != NULL);
+  for (const auto &pr : pairs_to_check(c, present, ntypes_)) {
     const int i = pr.first, j = pr.second;
-    const bool wall = (fwg != NULL);
+    if (i > nreg || j > nreg) continue;   // no properties for these types (the models stop first)
+    // worst case of the type pair: lightest, largest (R*), smallest m r^2 (wall: j infinite)
     const TypeStats &si = stats_[i];
-    const double mj = wall ? 0.0 : stats_[j].m_min;
-    const double aj = wall ? 0.0 : stats_[j].a_min;
-    const double rj = wall ? 0.0 : stats_[j].r_max;
-    const double meff = ts::effective_mass(si.m_min, mj);
-    const double Rstar = ts::effective_radius(si.r_max, rj);
-    const double Icouple = ts::couple_inertia(si.a_min, aj);
-    const double J = Icouple / 0.4;
-
-    const double k_n = pair_value(kn, i, j) / nktv2p;
-    const double e_n = pair_value(e, i, j);
-    if (!(k_n > 0.0) || !(e_n > 0.0) || e_n > 1.0) continue;   // the model itself rejects these
-    const double zeta_n = wetdem::damping_ratio_from_restitution(e_n);
-    const double c_n = wetdem::NormalLSD::from_restitution(k_n, e_n).gamma(meff);
-    terms_.push_back({"normal spring-dashpot", i, j, wall,
-                      ts::spring_dashpot_critical_step(k_n, c_n, meff), f_spring_});
-
-    if (tangential && mu_s && pair_value(mu_s, i, j) > 0.0) {
-      const double k_t = kt ? pair_value(kt, i, j) / nktv2p : k_n * 2.0 / 7.0;
-      const double z_t = zt ? pair_value(zt, i, j) : zeta_n;
-      const wetdem::TangentialLSD tl = wetdem::TangentialLSD::make(k_t, pair_value(mu_s, i, j), z_t);
-      terms_.push_back({"tangential spring-dashpot", i, j, wall,
-                        ts::spring_dashpot_critical_step(k_t, tl.gamma(meff), ts::tangential_mass(meff)),
-                        f_spring_});
-    }
-    if (rolling && mu_r) {
-      const double m_r = pair_value(mu_r, i, j);
-      const double m_tw = mu_tw ? pair_value(mu_tw, i, j) : m_r;
-      const wetdem::RollingLSD rl = wetdem::RollingLSD::make(
-          k_n, m_r, c_r ? pair_value(c_r, i, j) : 2.25, z_r ? pair_value(z_r, i, j) : zeta_n,
-          m_tw, c_tw ? pair_value(c_tw, i, j) : 2.25, z_tw ? pair_value(z_tw, i, j) : zeta_n);
-      const double sqrtJ = std::sqrt(J);
-      if (rl.rolling())
-        terms_.push_back({"rolling spring-dashpot", i, j, wall,
-                          ts::spring_dashpot_critical_step(rl.kr_R2 * Rstar * Rstar,
-                                                           rl.gr_RsqrtJ * Rstar * sqrtJ, Icouple),
-                          f_spring_});
-      if (rl.twisting())
-        terms_.push_back({"twisting spring-dashpot", i, j, wall,
-                          ts::spring_dashpot_critical_step(rl.ktw_R2 * Rstar * Rstar,
-                                                           rl.gtw_RsqrtJ * Rstar * sqrtJ, Icouple),
-                          f_spring_});
-    }
-    if (bridge && mu_b > 0.0) {
-      const double c_v = ts::viscous_bridge_dashpot(mu_b, Rstar, dmin_b);
-      char name[160];
-      snprintf(name, sizeof name, "liquid-bridge dashpot at d_min (c dt/m* = %.3g of 2) with "
-               "the normal spring-dashpot", c_v * update->dt / meff);
-      terms_.push_back({name, i, j, wall, ts::spring_dashpot_critical_step(k_n, c_n + c_v, meff),
-                        f_viscous_});
-    }
+    const wetdem::geometry::ContactGeometry g = {
+        wetdem::geometry::effective_radius(si.r_max, wall ? 0.0 : stats_[j].r_max),
+        wetdem::geometry::effective_mass(si.m_min, wall ? 0.0 : stats_[j].m_min),
+        wetdem::geometry::rolling_inertia(si.a_min, wall ? 0.0 : stats_[j].a_min)};
+    const wetdem::LsdPairCoefficients &cf = coeff[i * (nreg + 1) + j];
+    add_lsd_terms(i, j, wall, cf, g);
+    if (c.bridge && mu_b > 0.0) add_bridge_term(i, j, wall, cf.normal, g, mu_b, dmin_b);
   }
+}
+
+// the four spring-dashpot elements of one type pair (an element that is off has no term)
+void FixCheckTimestepLSD::add_lsd_terms(int i, int j, bool wall, const wetdem::LsdPairCoefficients &c,
+                                        const wetdem::geometry::ContactGeometry &g)
+{
+  const wetdem::LsdCriticalSteps s = wetdem::lsd_critical_steps(c, g);
+  const std::pair<const char *, double> elements[4] = {
+      {"normal spring-dashpot", s.normal}, {"tangential spring-dashpot", s.tangential},
+      {"rolling spring-dashpot", s.rolling}, {"twisting spring-dashpot", s.twisting}};
+  for (const auto &e : elements)
+    if (std::isfinite(e.second)) terms_.push_back({e.first, i, j, wall, e.second, f_spring_});
+}
+
+// viscosity and clamp distance of cohesion liquid_bridge (its properties, or the keywords)
+void FixCheckTimestepLSD::bridge_parameters(double &mu_b, double &dmin_b)
+{
+  const char *caller = kStyle;
+  FixPropertyGlobal *pm = scalar_property(modify, kBridgeViscosity, caller);
+  FixPropertyGlobal *pd = scalar_property(modify, kBridgeDmin, caller);
+  mu_b = mu_user_ >= 0.0 ? mu_user_ : (pm ? pm->compute_scalar() : -1.0);
+  dmin_b = dmin_user_ > 0.0 ? dmin_user_ : (pd ? pd->compute_scalar() : -1.0);
+  if (mu_b < 0.0 || !(dmin_b > 0.0)) {
+    char msg[400];
+    snprintf(msg, sizeof msg, "fix %s: cohesion %s is used but its viscosity (%s) and clamp "
+             "distance (%s) were not found; give them to the check with the keywords "
+             "viscosity and d_min", kStyle, kBridgeModel, kBridgeViscosity, kBridgeDmin);
+    error->all(FLERR, msg);
+  }
+}
+
+// the liquid-bridge dashpot at d_min, in parallel with the normal spring-dashpot
+void FixCheckTimestepLSD::add_bridge_term(int i, int j, bool wall, const wetdem::NormalLSD &normal,
+                                          const wetdem::geometry::ContactGeometry &g, double mu_b,
+                                          double dmin_b)
+{
+  const double c_n = normal.gamma(g.meff);
+  const double c_v = ts::viscous_bridge_dashpot(mu_b, g.Rstar, dmin_b);
+  char name[160];
+  snprintf(name, sizeof name, "liquid-bridge dashpot at d_min (c dt/m* = %.3g of 2) with "
+           "the normal spring-dashpot", c_v * update->dt / g.meff);
+  terms_.push_back({name, i, j, wall, ts::spring_dashpot_critical_step(normal.kn, c_n + c_v, g.meff),
+                    f_viscous_});
 }
 
 /* ----------------------------------------------------------------------

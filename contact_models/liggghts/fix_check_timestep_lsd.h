@@ -35,6 +35,12 @@ FixStyle(check/timestep/lsd,FixCheckTimestepLSD)
 #include <vector>
 #include "fix.h"
 
+namespace wetdem {
+struct LsdPairCoefficients;
+struct NormalLSD;
+namespace geometry { struct ContactGeometry; }
+}
+
 namespace LAMMPS_NS {
 
 class FixCheckTimestepLSD : public Fix {
@@ -66,6 +72,11 @@ class FixCheckTimestepLSD : public Fix {
 
   void gather_type_stats();
   void add_contact_terms(class LAMMPS_NS::Fix *wall_fix, bool is_pair_style);
+  void add_lsd_terms(int i, int j, bool wall, const wetdem::LsdPairCoefficients &c,
+                     const wetdem::geometry::ContactGeometry &g);
+  void bridge_parameters(double &mu_b, double &dmin_b);
+  void add_bridge_term(int i, int j, bool wall, const wetdem::NormalLSD &normal,
+                       const wetdem::geometry::ContactGeometry &g, double mu_b, double dmin_b);
   void add_travel_term();
   void evaluate(bool at_setup);
 

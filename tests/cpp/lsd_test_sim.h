@@ -109,9 +109,11 @@ inline ContactResult contact(const Law &law, History &h, Sphere &a, Sphere *b, d
   }
   if (law.rolling.active()) {
     const double Reff = b ? a.R * b->R / (a.R + b->R) : a.R;
-    const auto in = wetdem::lsd::sphere_contact_inertia(a.m, a.R, b ? b->m : 0.0, b ? b->R : 0.0);
+    // J = (m_i R_i^2)(m_j R_j^2)/(m_i R_i^2 + m_j R_j^2); a wall: m_i R_i^2
+    const double ai = a.m * a.R * a.R, aj = b ? b->m * b->R * b->R : 0.0;
+    const double J = b ? ai * aj / (ai + aj) : ai;
     double M[3];
-    res.sliding |= law.rolling.step(h.th, h.tw, n, wrel, Reff, 1.0 / (Reff * Reff), std::sqrt(in.J),
+    res.sliding |= law.rolling.step(h.th, h.tw, n, wrel, Reff, 1.0 / (Reff * Reff), std::sqrt(J),
                                     res.Fn, dt, M) << 1;
     for (int k = 0; k < 3; ++k) {
       T[k] += M[k];

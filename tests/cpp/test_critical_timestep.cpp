@@ -144,23 +144,6 @@ TEST(CriticalTimestep, BridgeDashpotBoundsTheKernelsViscousForce)
     EXPECT_GT(best, 0.99 * c);   // reached for a wide neck at d <= d_min
 }
 
-TEST(CriticalTimestep, RigidSphereInertias)
-{
-    // two solid spheres, I = 2/5 m r^2
-    const double mi = 1.0e-5, ri = 1e-3, mj = 8.4e-5, rj = 2e-3;
-    const double Ii = 0.4 * mi * ri * ri, Ij = 0.4 * mj * rj * rj;
-    const double meff = effective_mass(mi, mj);
-    // contact-point response to a tangential force on a free pair
-    const double mt = 1.0 / (1.0 / mi + 1.0 / mj + ri * ri / Ii + rj * rj / Ij);
-    EXPECT_NEAR(tangential_mass(meff), mt, 1e-12 * mt);
-    // relative spin under a couple
-    const double Ic = 1.0 / (1.0 / Ii + 1.0 / Ij);
-    EXPECT_NEAR(couple_inertia(mi * ri * ri, mj * rj * rj), Ic, 1e-12 * Ic);
-    // wall: the sphere alone
-    EXPECT_NEAR(couple_inertia(mi * ri * ri, 0.0), Ii, 1e-12 * Ii);
-    EXPECT_DOUBLE_EQ(effective_mass(mi, 0.0), mi);
-}
-
 TEST(CriticalTimestep, SkinTravel)
 {
     // 1 m/s relative approach, 0.1 mm skin, list checked every step: 1e-4 s

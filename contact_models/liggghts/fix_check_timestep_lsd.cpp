@@ -29,6 +29,7 @@
 
 #include "detail/check_timestep_default.h"
 #include "detail/lsd_properties.h"
+#include "detail/unread_properties.h"
 #include "kernels/contact_geometry.h"
 #include "kernels/critical_timestep.h"
 #include "kernels/lsd_coefficients.h"
@@ -83,7 +84,8 @@ double parse_nonnegative(Error *error, const char *kw, const char *s)
 
 FixCheckTimestepLSD::FixCheckTimestepLSD(LAMMPS *lmp, int narg, char **arg)
   : Fix(lmp, narg, arg),
-    warnflag_(false), f_spring_(0.2), f_viscous_(0.5), f_travel_(1.0), vmax_user_(0.0),
+    warnflag_(false), warn_unread_(false), f_spring_(0.2), f_viscous_(0.5), f_travel_(1.0),
+    vmax_user_(0.0),
     mu_user_(-1.0), dmin_user_(-1.0), ntypes_(0), limiting_(-1), ratio_safe_(0.0)
 {
   int every = 1000;
@@ -99,6 +101,10 @@ FixCheckTimestepLSD::FixCheckTimestepLSD(LAMMPS *lmp, int narg, char **arg)
       if (strcmp(val, "yes") == 0) warnflag_ = true;
       else if (strcmp(val, "no") == 0) warnflag_ = false;
       else error->all(FLERR, "fix check/timestep/lsd: warn must be yes or no");
+    } else if (strcmp(kw, "unknown_properties") == 0) {
+      if (strcmp(val, "warn") == 0) warn_unread_ = true;
+      else if (strcmp(val, "error") == 0) warn_unread_ = false;
+      else error->all(FLERR, "fix check/timestep/lsd: unknown_properties must be error or warn");
     } else if (strcmp(kw, "spring_fraction") == 0) {
       f_spring_ = parse_fraction(error, kw, val);
     } else if (strcmp(kw, "viscous_fraction") == 0) {
@@ -119,8 +125,8 @@ FixCheckTimestepLSD::FixCheckTimestepLSD(LAMMPS *lmp, int narg, char **arg)
       every = static_cast<int>(e);
     } else {
       char msg[300];
-      snprintf(msg, sizeof msg, "fix %s: unknown keyword '%s' (allowed: warn spring_fraction "
-               "viscous_fraction travel_fraction vmax viscosity d_min every)", kStyle, kw);
+      snprintf(msg, sizeof msg, "fix %s: unknown keyword '%s' (allowed: warn unknown_properties "
+               "spring_fraction viscous_fraction travel_fraction vmax viscosity d_min every)", kStyle, kw);
       error->all(FLERR, msg);
     }
   }
@@ -146,6 +152,7 @@ void FixCheckTimestepLSD::init()
 
 void FixCheckTimestepLSD::setup(int)
 {
+  report_unread_properties();
   evaluate(true);
 }
 
@@ -358,6 +365,49 @@ void FixCheckTimestepLSD::add_bridge_term(int i, int j, bool wall, const wetdem:
            "the normal spring-dashpot", c_v * update->dt / g.meff);
   terms_.push_back({name, i, j, wall, ts::spring_dashpot_critical_step(normal.kn, c_n + c_v, g.meff),
                     f_viscous_});
+}
+
+/* ----------------------------------------------------------------------
+   fix property/global that no model or fix read (detail/unread_properties.h); only where the
+   pack's lsd models are used
+------------------------------------------------------------------------- */
+
+void FixCheckTimestepLSD::report_unread_properties()
+{
+  bool lsd = contact_instance(force, NULL, true).lsd;
+  const int nwall = modify->n_fixes_style_strict("wall/gran");
+  for (int w = 0; w < nwall && !lsd; ++w)
+    lsd = contact_instance(force, modify->find_fix_style_strict("wall/gran", w), false).lsd;
+  if (!lsd) return;
+  const wetdem_liggghts::PropertyNames p = wetdem_liggghts::property_names(modify);
+  if (p.unread.empty()) return;
+
+  std::vector<std::string> known = p.read, lsd_names;
+  for (const wetdem_liggghts::LsdPropertySpec &spec : wetdem_liggghts::kLsdProperties)
+    lsd_names.push_back(spec.name);
+  known.insert(known.end(), lsd_names.begin(), lsd_names.end());
+  std::string list;
+  for (const std::string &name : p.unread) {
+    const std::vector<std::string> near = wetdem_liggghts::close_matches(name, known);
+    list += (list.empty() ? "" : "; ") + name;
+    if (!near.empty()) {
+      list += " (did you mean";
+      for (size_t k = 0; k < near.size() && k < 3; ++k) list += (k ? ", " : " ") + near[k];
+      list += "?)";
+    }
+  }
+  std::string all;
+  for (const std::string &n : lsd_names) all += " " + n;
+  const std::string msg = std::string("check/timestep/lsd: fix property/global ") + list +
+                          ": read by no model or fix of this run, so it has no effect (a misspelt "
+                          "optional property leaves its default in force). Properties of the lsd "
+                          "models:" + all + ". Remove or rename it, or use 'fix ... "
+                          "check/timestep/lsd unknown_properties warn' to run anyway";
+  if (warn_unread_) {
+    if (comm->me == 0) error->warning(FLERR, msg.c_str());
+  } else {
+    error->all(FLERR, msg.c_str());
+  }
 }
 
 /* ----------------------------------------------------------------------

@@ -11,6 +11,11 @@
 //
 // Keywords (defaults in brackets):
 //   warn yes|no            warning instead of error [no]
+//   unknown_properties error|warn
+//                          a fix property/global that no model or fix reads (e.g. a misspelt
+//                          optional property, which would leave its default in force) stops the
+//                          run, or gives a warning [error]; checked at the setup of every run
+//                          where the pack's lsd models are used
 //   spring_fraction f      allowed dt / t_crit of the spring-dashpot elements [0.2]
 //   viscous_fraction f     allowed dt / t_crit of the liquid-bridge dashpot (with the normal
 //                          spring-dashpot it acts in parallel with) [0.5: c dt/m* <= 1, no
@@ -78,9 +83,11 @@ class FixCheckTimestepLSD : public Fix {
   void add_bridge_term(int i, int j, bool wall, const wetdem::NormalLSD &normal,
                        const wetdem::geometry::ContactGeometry &g, double mu_b, double dmin_b);
   void add_travel_term();
+  void report_unread_properties();
   void evaluate(bool at_setup);
 
   bool warnflag_;
+  bool warn_unread_;      // unknown_properties warn
   double f_spring_, f_viscous_, f_travel_, vmax_user_;
   double mu_user_, dmin_user_;
   int ntypes_;

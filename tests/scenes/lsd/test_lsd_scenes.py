@@ -227,6 +227,39 @@ def test_missing_property_names_the_property_and_the_keyword(tmp_path):
     assert "coefficientFriction" in out and "tangential lsd" in out, out[-2000:]
 
 
+def _misspelt_scene(tmp_path: Path, check: str = "") -> tuple[str, Path]:
+    """sphere_on_plane.in with coefficientTwistingFriction misspelt (an optional property, so
+    LIGGGHTS alone would run with its default); `check`: keywords of fix check/timestep/lsd."""
+    scene = (Path(__file__).parent / "sphere_on_plane.in").read_text()
+    good = "fix m5 all property/global coefficientTwistingFriction"
+    assert good in scene
+    scene = scene.replace(good, "fix m5 all property/global coefficientTwistingFriciton")
+    if check:
+        scene = scene.replace("pair_coeff      * *",
+                              f"pair_coeff      * *\nfix ts all check/timestep/lsd {check}")
+    (tmp_path / "misspelt.in").write_text(scene)
+    m = sphere_mass(D)
+    v = dict(d=D, kn=KN_PLANE, e=0.5, mus=0.3, mur=0.01, mutw=0.0, dt=1e-6, every=1, nsteps=10,
+             z0=D / 2 - m * G / KN_PLANE, vx0=0.0, wy0=0.0, wz0=0.0, gx=0.0, gz=-1.0, wall=1,
+             belt=0.0, spin=0.0, x0=0.0, mesh="none", out="out.txt")
+    return run_scene(str(tmp_path / "misspelt.in"), v, tmp_path, expect_error=not check), tmp_path
+
+
+def test_misspelt_optional_property_stops_the_run_naming_it_and_the_close_match(tmp_path):
+    out, _ = _misspelt_scene(tmp_path)
+    assert "ERROR" in out
+    line = next(ln for ln in out.splitlines() if "ERROR" in ln)
+    assert "coefficientTwistingFriciton" in line, line
+    assert "did you mean coefficientTwistingFriction" in line, line
+    assert "unknown_properties warn" in line, line
+
+
+def test_misspelt_property_with_unknown_properties_warn_runs_with_a_warning(tmp_path):
+    out, cwd = _misspelt_scene(tmp_path, "unknown_properties warn")
+    assert "WARNING" in out and "coefficientTwistingFriciton" in out, out[-2000:]
+    assert len(load(cwd / "out.txt")) >= 10   # the run went on
+
+
 def test_bed_gives_the_same_contacts_and_kinetic_energy_on_one_and_two_mpi_ranks(tmp_path):
     # 2028 beads fall from a loose lattice onto the floor and form a bed (the first contacts
     # appear at step ~3500, ~1000-2000 of them at step 6000, many across the boundary between

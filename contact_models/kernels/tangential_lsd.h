@@ -49,9 +49,22 @@ struct TangentialLSD {
   // One step. xi: history (updated in place), n: unit normal (j -> i), vt: tangential relative
   // velocity (in the contact plane), Fn: normal force [N] whose magnitude sets the cap.
   // F: tangential force on i [N]. Returns true while sliding. The arrays must not overlap.
+  // An element that is off (mu_s = 0) gives F = 0 and leaves xi as it is.
   WETDEM_HOT_INLINE bool step(double *__restrict xi, const double *__restrict n,
                               const double *__restrict vt, double Fn, double gamma_t, double dt,
                               double *__restrict F) const
+  {
+    if (!active()) {
+      F[0] = F[1] = F[2] = 0.0;
+      return false;
+    }
+    return step_active(xi, n, vt, Fn, gamma_t, dt, F);
+  }
+
+  // step() of an element known to be on (the adapter's pass, which tests mu_s once).
+  WETDEM_HOT_INLINE bool step_active(double *__restrict xi, const double *__restrict n,
+                                     const double *__restrict vt, double Fn, double gamma_t,
+                                     double dt, double *__restrict F) const
   {
     lsd::rotate_into_plane(xi, n);
     return lsd::spring_dashpot_slider3(xi, vt, kt, inv_kt, gamma_t, mu * std::fabs(Fn), dt, F);

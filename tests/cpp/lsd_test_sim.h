@@ -50,6 +50,8 @@ struct ContactResult {
   bool touching = false;
   double delta = 0, vn = 0, Fn = 0;
   double Ft[3] = {0, 0, 0};
+  double M[3] = {0, 0, 0};   // rolling + twisting torque on i
+  double Reff = 0;
   int sliding = 0;   // bit 0 tangential, bit 1 rolling, bit 2 twisting
 };
 
@@ -112,7 +114,8 @@ inline ContactResult contact(const Law &law, History &h, Sphere &a, Sphere *b, d
     // J = (m_i R_i^2)(m_j R_j^2)/(m_i R_i^2 + m_j R_j^2); a wall: m_i R_i^2
     const double ai = a.m * a.R * a.R, aj = b ? b->m * b->R * b->R : 0.0;
     const double J = b ? ai * aj / (ai + aj) : ai;
-    double M[3];
+    double *M = res.M;
+    res.Reff = Reff;
     res.sliding |= law.rolling.step(h.th, h.tw, n, wrel, Reff, 1.0 / (Reff * Reff), std::sqrt(J),
                                     res.Fn, dt, M) << 1;
     for (int k = 0; k < 3; ++k) {

@@ -3,10 +3,11 @@
 //  - rolling with the torque cap mu_r R N: deceleration (5/7) mu_r g, stop after 7 v0/(5 mu_r g);
 //  - spinning about the normal with the cap mu_tw R N: stop after I w0/(mu_tw R N) = 0.4 R w0/(mu_tw g);
 //  - on an incline it stays below tan(alpha) = mu_r and rolls above it with (5/7) g (sin a - mu_r cos a);
-//  - a sphere at rest and a small pile do not creep;
-//  - an oblique collision of unequal spinning spheres with all four elements conserves linear
-//    and angular momentum to round-off (1e-11 relative over 2e4 steps; a lever arm off by
-//    delta/2 would show up at ~1e-4).
+//  - released off equilibrium under a load below the slip limits, a sphere comes to its static
+//    overlap and then does not creep; a small pile does not creep;
+//  - mu = 0 gives no torque and leaves the history alone; zero damping leaves the pure spring;
+//  - an oblique collision of unequal spinning spheres with all four elements: the energy never
+//    rises, and every element stays below its cap at every step.
 #include <gtest/gtest.h>
 #include <algorithm>
 #include <cmath>
@@ -40,14 +41,56 @@ lsdsim::SphereOnWall sphere_on_plane(const lsdsim::Law &law)
   return sim;
 }
 
-TEST(RollingLSD, CoefficientsZeroSwitchTheElementsOff)
+// One step of the rolling/twisting kernel for a contact with R* = 1 mm, sqrt(J) = 1e-5, F_n = 1 N,
+// rotation rate w (rolling part along x, twisting part along the normal z).
+struct TorqueStep {
+  double th[3] = {1e-4, -2e-4, 0.0};   // rolling history before the step
+  double tw = 3e-4;                     // twisting history before the step
+  double M[3] = {1, 1, 1};
+};
+
+TorqueStep torque_step(const wetdem::RollingLSD &m)
 {
-  const auto off = wetdem::RollingLSD::make(kKn, 0.0, 2.25, 0.2, 0.0, 2.25, 0.2);
-  EXPECT_FALSE(off.active());
-  const auto undamped = wetdem::RollingLSD::make(kKn, 0.1, 2.25, 0.0, 0.1, 2.25, 0.0);
-  EXPECT_TRUE(undamped.rolling());
-  EXPECT_TRUE(undamped.twisting());
-  EXPECT_FALSE(undamped.damped());
+  TorqueStep s;
+  const double n[3] = {0, 0, 1}, w[3] = {2.0, 0.0, 5.0};
+  const double R = 1e-3;
+  m.step(s.th, s.tw, n, w, R, 1.0 / (R * R), 1e-5, 1.0, 1e-6, s.M);
+  return s;
+}
+
+TEST(RollingLSD, ZeroFrictionGivesNoTorqueAndLeavesTheHistoriesAlone)
+{
+  const TorqueStep before;
+  // both off
+  const TorqueStep off = torque_step(wetdem::RollingLSD::make(kKn, 0.0, 2.25, 0.2, 0.0, 2.25, 0.2));
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_EQ(off.M[k], 0.0) << k;
+    EXPECT_EQ(off.th[k], before.th[k]) << k;
+  }
+  EXPECT_EQ(off.tw, before.tw);
+  // rolling off: no torque across the normal, rolling history untouched
+  const TorqueStep twist = torque_step(wetdem::RollingLSD::make(kKn, 0.0, 2.25, 0.2, 0.1, 2.25, 0.2));
+  EXPECT_EQ(twist.M[0], 0.0);
+  EXPECT_EQ(twist.M[1], 0.0);
+  EXPECT_NE(twist.M[2], 0.0);
+  for (int k = 0; k < 3; ++k) EXPECT_EQ(twist.th[k], before.th[k]) << k;
+  // twisting off: no torque along the normal, twisting history untouched
+  const TorqueStep roll = torque_step(wetdem::RollingLSD::make(kKn, 0.1, 2.25, 0.2, 0.0, 2.25, 0.2));
+  EXPECT_EQ(roll.M[2], 0.0);
+  EXPECT_NE(roll.M[0], 0.0);
+  EXPECT_EQ(roll.tw, before.tw);
+}
+
+TEST(RollingLSD, ZeroDampingRatiosLeaveThePureSprings)
+{
+  const double mu = 0.1, R = 1e-3, dt = 1e-6;
+  const TorqueStep before;
+  const TorqueStep s = torque_step(wetdem::RollingLSD::make(kKn, mu, 2.25, 0.0, mu, 2.25, 0.0));
+  // below the caps mu R* F_n: M = -k (theta + w dt), k = 2.25 mu^2 R*^2 k_n
+  const double k = 2.25 * mu * mu * R * R * kKn;
+  EXPECT_NEAR(s.M[0], -k * (before.th[0] + 2.0 * dt), 1e-12 * k);
+  EXPECT_NEAR(s.M[1], -k * before.th[1], 1e-12 * k);
+  EXPECT_NEAR(s.M[2], -k * (before.tw + 5.0 * dt), 1e-12 * k);
 }
 
 TEST(RollingLSD, RollingSphereDeceleratesAtTheCapRateAndStops)
@@ -132,13 +175,26 @@ TEST(RollingLSD, InclineBelowTheRollingResistanceAngleHoldsAboveItRolls)
   EXPECT_NEAR(roll.a_measured, a_expected, 0.01 * a_expected);
 }
 
-TEST(RollingLSD, SphereAtRestDoesNotCreep)
+TEST(RollingLSD, SphereReleasedUnderALoadBelowTheSlipLimitsComesToRestAndDoesNotCreep)
 {
-  auto sim = sphere_on_plane(full_law(0.35, 5e-4, 5e-4));
+  // gravity tilted by alpha, tan(alpha) = mu_r / 2: the tangential spring carries m g sin(alpha)
+  // and the rolling spring its torque, both below their caps; released touching (delta = 0),
+  // off its equilibrium overlap delta_s = m g cos(alpha) / k_n
+  const double mu_r = 0.1, alpha = std::atan(0.5 * mu_r);
+  auto sim = sphere_on_plane(full_law(0.35, mu_r, mu_r));
+  sim.g[0] = kG * std::sin(alpha);
+  sim.g[2] = -kG * std::cos(alpha);
+  sim.s.x[2] = sim.s.R;
   sim.init();
+  const double delta_s = sim.s.m * kG * std::cos(alpha) / kKn;
+  for (long it = 0; it < 300000; ++it) sim.step();   // ~400 decay times of the slowest mode
+  EXPECT_NEAR(sim.s.x[2], sim.s.R - delta_s, 1e-3 * delta_s);
   const double x0[3] = {sim.s.x[0], sim.s.x[1], sim.s.x[2]};
   for (long it = 0; it < 1000000; ++it) sim.step();
-  for (int k = 0; k < 3; ++k) EXPECT_LT(std::fabs(sim.s.x[k] - x0[k]), 1e-9) << "axis " << k;
+  // a spring that relaxed (e.g. a contact taken as new) would let it creep down the slope at
+  // m g sin(alpha) / gamma_t ~ 4e-5 m/s
+  for (int k = 0; k < 3; ++k)
+    EXPECT_LT(std::fabs(sim.s.x[k] - x0[k]), 1e-3 * delta_s) << "axis " << k;
 }
 
 TEST(RollingLSD, SmallPileDoesNotCreep)
@@ -183,9 +239,15 @@ TEST(RollingLSD, SmallPileDoesNotCreep)
   EXPECT_GT(s[3].x[2], s[0].x[2] + 1.5 * R);
 }
 
-TEST(RollingLSD, ObliqueCollisionConservesLinearAndAngularMomentum)
+// What the contact code controls in an oblique collision of unequal spinning spheres with all
+// four elements (the harness applies forces and torques and conserves momentum by itself): the
+// energy (kinetic + the four springs') never rises above its start, ends lower, and every step
+// keeps |F_t| <= mu_s |F_n|, |M_r| <= mu_r R* |F_n|, |M_tw| <= mu_tw R* |F_n|, so the
+// tangential impulse is at most mu_s times the normal impulse.
+TEST(RollingLSD, ObliqueCollisionDissipatesAndKeepsEveryElementBelowItsCap)
 {
-  const lsdsim::Law law = full_law(0.35, 0.05, 0.05);
+  const double mu_s = 0.35, mu = 0.05;
+  const lsdsim::Law law = full_law(mu_s, mu, mu);
   Sphere a = Sphere::make(1e-3, 2500.0), b = Sphere::make(2e-3, 2500.0);
   a.x[0] = -3.2e-3; a.x[1] = 1.1e-3; a.x[2] = 0.2e-3;
   a.v[0] = 0.4; a.v[1] = -0.05;
@@ -194,41 +256,56 @@ TEST(RollingLSD, ObliqueCollisionConservesLinearAndAngularMomentum)
   const double g[3] = {0, 0, 0};
   const double dt = M_PI * std::sqrt(a.m / kKn) / 200.0;
   lsdsim::History h;
-  auto momentum = [&](double P[3], double L[3]) {
-    double la[3], lb[3];
-    lsdsim::cross3(a.x, a.v, la);
-    lsdsim::cross3(b.x, b.v, lb);
-    for (int k = 0; k < 3; ++k) {
-      P[k] = a.m * a.v[k] + b.m * b.v[k];
-      L[k] = a.m * la[k] + b.m * lb[k] + a.I * a.w[k] + b.I * b.w[k];
-    }
+  lsdsim::ContactResult c;
+  auto energy = [&]() {
+    double e = 0.0;
+    for (const Sphere *s : {&a, &b})
+      e += 0.5 * s->m * lsdsim::dot3(s->v, s->v) + 0.5 * s->I * lsdsim::dot3(s->w, s->w);
+    if (!c.touching) return e;
+    const double R2 = c.Reff * c.Reff;
+    return e + 0.5 * kKn * c.delta * c.delta + 0.5 * law.tangential.kt * lsdsim::dot3(h.xi, h.xi) +
+           0.5 * law.rolling.kr_R2 * R2 * lsdsim::dot3(h.th, h.th) +
+           0.5 * law.rolling.ktw_R2 * R2 * h.tw * h.tw;
   };
-  double P0[3], L0[3], P[3], L[3];
-  momentum(P0, L0);
-  const double Pscale = a.m * 0.4, Lscale = a.I * 50.0 + a.m * 0.4 * 3.2e-3;
   auto forces = [&]() {
     lsdsim::zero_forces(a, g);
     lsdsim::zero_forces(b, g);
-    return lsdsim::contact(law, h, a, &b, dt);
+    c = lsdsim::contact(law, h, a, &b, dt);
   };
   forces();
+  const double E0 = energy();
+  double E_max = E0, J_n = 0.0, J_t[3] = {0, 0, 0};
   long touching_steps = 0;
   int slid = 0;
   for (long it = 0; it < 20000; ++it) {
     lsdsim::half_kick(a, dt); lsdsim::half_kick(b, dt);
     lsdsim::drift(a, dt); lsdsim::drift(b, dt);
-    const auto c = forces();
+    forces();
     lsdsim::half_kick(a, dt); lsdsim::half_kick(b, dt);
-    if (c.touching) ++touching_steps;
+    E_max = std::max(E_max, energy());
+    if (!c.touching) continue;
+    ++touching_steps;
     slid |= c.sliding;
-    momentum(P, L);
-    for (int k = 0; k < 3; ++k) {
-      ASSERT_NEAR(P[k], P0[k], 1e-11 * Pscale) << "step " << it;
-      ASSERT_NEAR(L[k], L0[k], 1e-11 * Lscale) << "step " << it;
-    }
+    double n[3] = {a.x[0] - b.x[0], a.x[1] - b.x[1], a.x[2] - b.x[2]};
+    const double len = std::sqrt(lsdsim::dot3(n, n));
+    for (double &x : n) x /= len;
+    const double Fn = std::fabs(c.Fn), Mtw = lsdsim::dot3(c.M, n);
+    double Mr[3];
+    for (int k = 0; k < 3; ++k) Mr[k] = c.M[k] - Mtw * n[k];
+    const double tol = 1.0 + 1e-12;
+    ASSERT_LE(std::sqrt(lsdsim::dot3(c.Ft, c.Ft)), tol * mu_s * Fn) << "step " << it;
+    ASSERT_LE(std::sqrt(lsdsim::dot3(Mr, Mr)), tol * mu * c.Reff * Fn) << "step " << it;
+    ASSERT_LE(std::fabs(Mtw), tol * mu * c.Reff * Fn) << "step " << it;
+    J_n += Fn * dt;
+    for (int k = 0; k < 3; ++k) J_t[k] += c.Ft[k] * dt;
   }
   EXPECT_GT(touching_steps, 100);   // the spheres did collide
   EXPECT_NE(slid, 0);               // and at least one slider was active
+  EXPECT_LE(std::sqrt(lsdsim::dot3(J_t, J_t)), mu_s * J_n);
+  // velocity Verlet's energy error of the undamped part is O((omega dt)^2) ~ 2.5e-4 of the
+  // contact's energy; the dampers and sliders remove far more
+  EXPECT_LE(E_max, E0 * (1.0 + 1e-4));
+  EXPECT_LT(energy(), 0.99 * E0);
 }
 
 }  // namespace

@@ -80,10 +80,33 @@ TEST(TangentialLSD, ContactStampTellsContinuingFromNewContacts)
   EXPECT_TRUE(contact_continues(contact_stamp(0.0), 1.0));     // written at the setup step 0
 }
 
-TEST(TangentialLSD, FrictionZeroSwitchesTheElementOff)
+TEST(TangentialLSD, FrictionZeroGivesNoForceAndLeavesTheSpringAlone)
 {
-  EXPECT_FALSE(wetdem::TangentialLSD::make(1000.0, 0.0, 0.2).active());
-  EXPECT_FALSE(wetdem::TangentialLSD::make(1000.0, 0.3, 0.0).damped());
+  const auto off = wetdem::TangentialLSD::make(1000.0, 0.0, 0.2);
+  const double n[3] = {0, 0, 1}, vt[3] = {0.3, -0.4, 0.0};
+  double xi[3] = {1e-6, -2e-6, 0.0};
+  double F[3] = {1, 1, 1};
+  EXPECT_FALSE(off.step(xi, n, vt, 0.02, 0.01, 1e-6, F));
+  for (int k = 0; k < 3; ++k) EXPECT_EQ(F[k], 0.0) << k;
+  EXPECT_EQ(xi[0], 1e-6);
+  EXPECT_EQ(xi[1], -2e-6);
+  EXPECT_EQ(xi[2], 0.0);
+}
+
+TEST(TangentialLSD, ZeroDampingRatioLeavesThePureSpring)
+{
+  const double kt = 1000.0, dt = 1e-6;
+  const auto m = wetdem::TangentialLSD::make(kt, 0.3, 0.0);
+  const double n[3] = {0, 0, 1}, vt[3] = {0.3, -0.4, 0.0};
+  double xi[3] = {1e-6, -2e-6, 0.0};
+  double F[3];
+  // gamma_t of the contact is 0 for any mass; below the cap F = -k_t (xi + v_t dt)
+  const double gt = m.gamma(1e-5);
+  EXPECT_EQ(gt, 0.0);
+  EXPECT_FALSE(m.step(xi, n, vt, 1.0, gt, dt, F));
+  EXPECT_NEAR(F[0], -kt * (1e-6 + 0.3 * dt), 1e-15);
+  EXPECT_NEAR(F[1], -kt * (-2e-6 - 0.4 * dt), 1e-15);
+  EXPECT_EQ(F[2], 0.0);
 }
 
 TEST(TangentialLSD, SlidingSphereStartsRollingAtTheAnalyticTimeAndSpeed)

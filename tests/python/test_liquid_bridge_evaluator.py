@@ -54,19 +54,17 @@ def test_viscous_term_sign_clamp_and_lubrication_limit():
     # rho2^2 >> d R*: Reynolds lubrication 6 pi mu R*^2 v_n / d
     assert sep["rho2"] ** 2 > 1e3 * 1e-8 * r_star
     assert sep["F_viscous"] == pytest.approx(6 * math.pi * mu * r_star**2 * vn / 1e-8, rel=1e-3)
-    # clamp: below d_min the viscous force is the one at d_min (same neck)
-    # (Gao et al. 2011, Eq. 4 second term evaluated at d_min with the evaluator's neck radius)
-    dmin = 1e-5
-    for gap in (0.0, 1e-7, 5e-6):
+    # clamp: at and below d_min the gap is d_min, so with a wide neck the force is the
+    # lubrication limit at d_min, 6 pi mu R*^2 v_n / d_min, whatever the gap
+    dmin = 1e-8
+    lub = 6 * math.pi * mu * r_star**2 * vn / dmin
+    for gap in (0.0, 1e-9, 5e-9, dmin):
         a = run_evaluator(gap=gap, vn=vn, dmin=dmin, **base)
-        rho2 = a["rho2"]
-        paper_term = (
-            1.5 * math.pi * mu * vn * rho2**4 / (dmin * (dmin + rho2**2 / (2 * r_star)) ** 2)
-        )
-        assert a["F_viscous"] == pytest.approx(paper_term, rel=1e-12)
+        assert a["rho2"] ** 2 > 1e3 * dmin * r_star
+        assert a["F_viscous"] == pytest.approx(lub, rel=2e-3), gap
     # above d_min the unclamped gap is used: smaller force at larger gap
-    b = run_evaluator(gap=2e-5, vn=vn, dmin=dmin, **base)
-    assert 0.0 < b["F_viscous"] < a["F_viscous"]
+    b = run_evaluator(gap=2e-8, vn=vn, dmin=dmin, **base)
+    assert 0.0 < b["F_viscous"] < 0.6 * lub
 
 
 @pytest.mark.parametrize(

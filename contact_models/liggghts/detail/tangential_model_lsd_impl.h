@@ -152,7 +152,7 @@ private:
         gammat = mt.damped() ? mt.gamma(sidata.meff) : 0.0;
       }
       const double vt[3] = {sidata.vtr1, sidata.vtr2, sidata.vtr3};
-      mt.step(xi, n, vt, sidata.Fn, gammat, dt, Ft);
+      mt.step_active(xi, n, vt, sidata.Fn, gammat, dt, Ft);
       ot[0] = xi[0];
       ot[1] = xi[1];
       ot[2] = xi[2];

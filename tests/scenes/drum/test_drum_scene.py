@@ -26,9 +26,16 @@ def _particle_frames(run) -> list[do.Frame]:
     return [do.read_dump(p) for p in do.frames(run.rundir, "particles")]
 
 
-def test_expected_counts_are_the_seed_ratio():
-    # equal solid volumes of both species (the paper: 11,606 x 4 mm ~ 92,847 x 2 mm / 8)
-    assert N_SMALL == pytest.approx(8 * N_LARGE, rel=0.01)
+def test_case_computes_and_inserts_the_counts_of_equal_solid_volumes(drum_run):
+    # the counts the case prints against N_i = fill phi V / (2 v_i) computed here; equal solid
+    # volumes of 2 and 4 mm beads make N_small = 8 N_large (the paper: 92,847 and 11,606)
+    out = drum_run.output
+    m = re.search(r"drum: D = \S+ m, L = \S+ m, N_small = (\d+), N_large = (\d+)", out)
+    ins = re.search(r"drum: inserted (\d+) small \(of \d+\) and (\d+) large", out)
+    assert m and ins, out[-2000:]
+    assert (int(m.group(1)), int(m.group(2))) == (N_SMALL, N_LARGE)
+    assert (int(ins.group(1)), int(ins.group(2))) == (N_SMALL, N_LARGE)
+    assert int(m.group(1)) == pytest.approx(8 * int(m.group(2)), rel=0.01)
 
 
 def test_no_particle_lost(drum_run):

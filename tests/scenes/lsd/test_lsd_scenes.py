@@ -145,13 +145,23 @@ def test_twisting_cap_stops_a_spinning_sphere_after_0_4_R_w0_over_mu_g(tmp_path)
     assert t_cross == pytest.approx(t_expected, rel=0.01)
 
 
-def test_sphere_at_rest_does_not_creep_over_a_million_steps(tmp_path):
-    m = sphere_mass(D)
-    z0 = D / 2 - m * G / KN_PLANE
-    t, x, z, vx, vz, wy, wz = _plane(tmp_path, mus=0.35, mur=5e-4, mutw=5e-4, nsteps=1000000,
-                                     every=100000).T
-    assert np.max(np.abs(x)) < 1e-9
-    assert np.max(np.abs(z - z0)) < 1e-9
+def test_sphere_released_under_a_load_below_the_slip_limits_comes_to_rest_and_does_not_creep(
+        tmp_path):
+    # gravity tilted by alpha, tan(alpha) = mu_r / 2: the tangential spring carries m g sin(alpha)
+    # and the rolling spring its torque, both below their caps. Released touching (delta = 0),
+    # off its static overlap delta_s = m g cos(alpha) / k_n, it settles within ~1e-3 s; a spring
+    # that relaxed (a contact taken as new) would let it creep down the slope at
+    # m g sin(alpha) / gamma_t ~ 4e-5 m/s.
+    mur = 0.1
+    alpha = math.atan(0.5 * mur)
+    delta_s = sphere_mass(D) * G * math.cos(alpha) / KN_PLANE
+    t, x, z, vx, vz, wy, wz = _plane(tmp_path, mus=0.35, mur=mur, mutw=mur, z0=D / 2,
+                                     gx=math.sin(alpha), gz=-math.cos(alpha), nsteps=300000,
+                                     every=10000).T
+    late = t > t[-1] / 3
+    assert z[-1] == pytest.approx(D / 2 - delta_s, abs=1e-3 * delta_s)
+    assert np.ptp(x[late]) < 1e-3 * delta_s
+    assert np.ptp(z[late]) < 1e-3 * delta_s
 
 
 @pytest.mark.parametrize("factor,rolls", [(0.8, False), (1.25, True)], ids=["below", "above"])

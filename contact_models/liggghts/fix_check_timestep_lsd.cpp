@@ -456,18 +456,10 @@ void FixCheckTimestepLSD::add_travel_term()
 
 /* ---------------------------------------------------------------------- */
 
-void FixCheckTimestepLSD::evaluate(bool at_setup)
+// limiting_ = the term with the smallest allowed step; returns the term with the smallest
+// critical step (-1: none)
+int FixCheckTimestepLSD::find_limits()
 {
-  terms_.clear();
-  limiting_ = -1;
-  ratio_safe_ = 0.0;
-  gather_type_stats();
-  add_contact_terms(NULL, true);
-  const int nwall = modify->n_fixes_style_strict("wall/gran");
-  for (int w = 0; w < nwall; ++w) add_contact_terms(modify->find_fix_style_strict("wall/gran", w), false);
-  add_travel_term();
-
-  const double dt = update->dt;
   int smallest = -1;
   for (size_t k = 0; k < terms_.size(); ++k) {
     if (!std::isfinite(terms_[k].t_crit)) continue;
@@ -479,7 +471,44 @@ void FixCheckTimestepLSD::evaluate(bool at_setup)
       limiting_ = static_cast<int>(k);
     if (smallest < 0 || terms_[k].t_crit < tie * terms_[smallest].t_crit) smallest = static_cast<int>(k);
   }
+  return smallest;
+}
 
+// Print the verdict line at the setup of a run unless it is the same as the last one printed
+// (inputs that settle a bed in many short runs), and on a re-check when the verdict or the
+// limiting element changed. Returns whether it was printed.
+bool FixCheckTimestepLSD::print_verdict(const char *line, bool at_setup, bool exceeded)
+{
+  const Term &L = terms_[limiting_];
+  char keybuf[600];
+  snprintf(keybuf, sizeof keybuf, "%s|%d|%d|%d|%d", L.name.substr(0, 40).c_str(), L.itype, L.jtype,
+           L.wall ? 1 : 0, exceeded ? 1 : 0);
+  const std::string key(keybuf);
+  const bool report = at_setup ? last_line_ != line : key != last_key_;
+  last_key_ = key;
+  if (report) {
+    last_line_ = line;
+    if (comm->me == 0) {
+      if (screen) fprintf(screen, "%s\n", line);
+      if (logfile) fprintf(logfile, "%s\n", line);
+    }
+  }
+  return report;
+}
+
+void FixCheckTimestepLSD::evaluate(bool at_setup)
+{
+  terms_.clear();
+  limiting_ = -1;
+  ratio_safe_ = 0.0;
+  gather_type_stats();
+  add_contact_terms(NULL, true);
+  const int nwall = modify->n_fixes_style_strict("wall/gran");
+  for (int w = 0; w < nwall; ++w) add_contact_terms(modify->find_fix_style_strict("wall/gran", w), false);
+  add_travel_term();
+  const int smallest = find_limits();
+
+  const double dt = update->dt;
   char line[1024];
   if (limiting_ < 0) {
     snprintf(line, sizeof line, "check/timestep/lsd: dt = %g s; no lsd contact element and no "
@@ -512,22 +541,7 @@ void FixCheckTimestepLSD::evaluate(bool at_setup)
              terms_[smallest].t_crit, what2);
   }
 
-  // print at the setup of a run unless the line is the same as the last one printed (inputs that
-  // settle a bed in many short runs), and on a re-check when the verdict or the limiting
-  // element changed
-  char keybuf[600];
-  snprintf(keybuf, sizeof keybuf, "%s|%d|%d|%d|%d", L.name.substr(0, 40).c_str(), L.itype, L.jtype,
-           L.wall ? 1 : 0, exceeded ? 1 : 0);
-  const std::string key(keybuf);
-  const bool report = at_setup ? last_line_ != line : key != last_key_;
-  last_key_ = key;
-  if (report) {
-    last_line_ = line;
-    if (comm->me == 0) {
-      if (screen) fprintf(screen, "%s\n", line);
-      if (logfile) fprintf(logfile, "%s\n", line);
-    }
-  }
+  const bool report = print_verdict(line, at_setup, exceeded);
   if (!exceeded || (warnflag_ && !report)) return;
 
   char msg[1400];

@@ -85,6 +85,8 @@ class FixCheckTimestepLSD : public Fix {
   void add_travel_term();
   void report_unread_properties();
   void evaluate(bool at_setup);
+  int find_limits();
+  bool print_verdict(const char *line, bool at_setup, bool exceeded);
 
   bool warnflag_;
   bool warn_unread_;      // unknown_properties warn

@@ -187,12 +187,19 @@ private:
       orr[kReff + 2] = invR2;
     }
 
-    // F_t on i (and -F_t on j); torques: of F_t about each centre (contact point of i at -cri n,
-    // of j at +crj n) plus the rolling/twisting couple (+M on i, -M on j), added in the order of
-    // the two separate adapters
+    add_forces_and_torques(sidata, Ft, M, i_forces, j_forces);
+  }
+
+  // F_t on i (and -F_t on j); torques: of F_t about each centre (contact point of i at -cri n,
+  // of j at +crj n) plus the rolling/twisting couple M (+M on i, -M on j), added in the order of
+  // separate tangential and rolling adapters
+  WETDEM_HOT_INLINE static void add_forces_and_torques(const SurfacesIntersectData &sidata,
+                                                       const double Ft[3], const double M[3],
+                                                       ForceData &i_forces, ForceData &j_forces)
+  {
     double nxF[3];
-    wetdem::lsd::cross3(n, Ft, nxF);
-    if (wall) {
+    wetdem::lsd::cross3(sidata.en, Ft, nxF);
+    if (sidata.is_wall) {
       const double a = sidata.area_ratio;
       for (int d = 0; d < 3; ++d) {
         i_forces.delta_F[d] += Ft[d] * a;

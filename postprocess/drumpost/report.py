@@ -36,6 +36,7 @@ from .plots import (
     segregation_figure,
     snapshot_grid_figure,
 )
+from .progress import Progress
 from .report_groups import (
     FIGURE_CAPTION,
     MEMBER_COLUMNS,
@@ -219,6 +220,7 @@ def _snapshots(
     out: Path,
     o: ReportOptions,
     force: bool,
+    bar: Progress,
 ) -> None:
     L = res.label
     t_of = {int(r["step"]): r for r in res.series.rows}
@@ -240,11 +242,17 @@ def _snapshots(
             dpi=o.dpi,
         )
         res.figures.append((f"{L}, {when}", name))
+        bar.update()
         res.panels.append((frames[s], f"{L}: {when}\n{s_txt}"))
 
 
 def _final_frame(
-    res: _RunResult, final: ParticleFrame, out: Path, o: ReportOptions, force: bool
+    res: _RunResult,
+    final: ParticleFrame,
+    out: Path,
+    o: ReportOptions,
+    force: bool,
+    bar: Progress,
 ) -> None:
     """Composition map, random-mix floor and pattern of the last frame."""
     L = res.label
@@ -266,6 +274,7 @@ def _final_frame(
         dpi=o.dpi,
     )
     res.figures.append((f"{L}, local composition of the final frame (segregation cells)", name))
+    bar.update()
     res.random_floor = random_mix_reference(final, o.species, o.geometry, o.cell, o.origin)
     try:
         pr = classify_pattern(final, o.species, o.geometry)
@@ -283,6 +292,7 @@ def _force_networks(
     out: Path,
     o: ReportOptions,
     force: bool,
+    bar: Progress,
 ) -> None:
     L = res.label
     net = build_networks(pair_frame, particles, o.geometry, o.bridge_column)
@@ -313,6 +323,7 @@ def _force_networks(
             dpi=max(o.dpi, 170),
         )
         res.figures.append((title, name))
+        bar.update()
         res.force_series.append(
             {"label": f"{L} {kind}", "force": ch.force, "ls": "-" if kind == "contacts" else "--"}
         )
@@ -346,17 +357,20 @@ def _run_one(run: RunFolder, out: Path, o: ReportOptions, force: bool) -> _RunRe
     if pair_frame is not None:
         want.add(pair_frame.step)
     frames = load_particle_frames(run.particles, sorted(want))
-    _snapshots(res, frames, snaps, out, o, force)
     final = frames.get(last_step)
-    if final is not None:
-        _final_frame(res, final, out, o, force)
-    if pair_frame is not None:
-        try:
-            _force_networks(
-                res, run, pair_frame, frames.get(pair_frame.step, final), log, out, o, force
-            )
-        except _OPTIONAL_ERRORS as exc:
-            res.problems.append(f"force network: {_why(exc)}")
+    total = (
+        len([s for s in snaps if s in frames]) + (final is not None) + 2 * (pair_frame is not None)
+    )
+    with Progress(total, f"pictures {run.label}", "pictures", enabled=o.progress) as bar:
+        _snapshots(res, frames, snaps, out, o, force, bar)
+        if final is not None:
+            _final_frame(res, final, out, o, force, bar)
+        if pair_frame is not None:
+            try:
+                pf = frames.get(pair_frame.step, final)
+                _force_networks(res, run, pair_frame, pf, log, out, o, force, bar)
+            except _OPTIONAL_ERRORS as exc:
+                res.problems.append(f"force network: {_why(exc)}")
     if o.animation:
         L = run.label
         name = f"animation_{L}.gif"

@@ -117,7 +117,8 @@ def snapshot_grid_figure(
     ``rows[i]``: list of (frame, title) for run i, drawn in the drum of ``geometries[i]``."""
     nr = len(rows)
     nc = max(len(r) for r in rows)
-    fig = Figure(figsize=(3.2 * nc, 3.3 * nr))
+    lines = max((t.count("\n") + 1 for r in rows for _, t in r), default=1)
+    fig = Figure(figsize=(3.2 * nc, 3.1 * nr + 0.16 * lines * nr))
     axes = fig.subplots(nr, nc, squeeze=False)
     for i, row in enumerate(rows):
         for j in range(nc):
@@ -128,7 +129,7 @@ def snapshot_grid_figure(
             frame, title = row[j]
             draw_particles(ax, frame, species, geometries[i])
             draw_drum(ax, geometries[i])
-            ax.set_title(title, fontsize=9)
+            ax.set_title(title, fontsize=8.5)
             ax.tick_params(labelsize=7)
             if i < nr - 1:
                 ax.set_xlabel("")
@@ -143,7 +144,7 @@ def snapshot_grid_figure(
         ncol=2,
         frameon=False,
     )
-    fig.tight_layout(rect=(0, 0.04, 1, 1))
+    fig.tight_layout(rect=(0, 0.04, 1, 0.99), h_pad=4.0)
     if path is not None:
         fig.savefig(path, dpi=dpi)
     return fig
@@ -155,8 +156,10 @@ def composition_figure(
     title: str = "",
     path: Optional[Path] = None,
     dpi: int = 150,
+    tracked: str = "tracked species",
 ):
-    """Map of a_i, the tracked species' volume fraction per segregation cell."""
+    """Map of a_i, the volume fraction of the ``tracked`` species per segregation cell, clipped
+    to the drum (cells cut by the wall are drawn up to the wall)."""
     fig = Figure(figsize=(6.8, 6.0))
     ax = fig.subplots()
     c = stats.cell * 1e3
@@ -181,8 +184,9 @@ def composition_figure(
         zorder=1,
     )
     draw_drum(ax, geometry)
+    im.set_clip_path(Circle((0, 0), geometry.radius * 1e3, transform=ax.transData))
     cb = fig.colorbar(im, ax=ax, shrink=0.85)
-    cb.set_label("a_i: tracked-species volume fraction per cell")
+    cb.set_label(f"a_i: volume fraction of the {tracked} per cell")
     ax.set_title(title or f"local composition, S = {stats.index():.3f}")
     fig.tight_layout()
     if path is not None:
@@ -218,6 +222,16 @@ def _draw_curve(ax, cur: Dict, col: str, st) -> None:
             ax.axhspan(st.S_steady - st.band, st.S_steady + st.band, color=col, alpha=0.08)
     if cur.get("plateau") is not None:
         _draw_plateau(ax, cur["plateau"], col)
+    if cur.get("floor") is not None:
+        _draw_floor(ax, cur["floor"], col)
+
+
+def _draw_floor(ax, floor, col: str) -> None:
+    """S of a random mix (mean, standard deviation): the level a perfectly mixed bed shows with
+    these cells, as a dash-dot line with its band."""
+    mean, sd = floor
+    ax.axhline(mean, color=col, ls="-.", lw=1.0, alpha=0.8)
+    ax.axhspan(mean - sd, mean + sd, color=col, alpha=0.06, lw=0)
 
 
 def segregation_figure(
@@ -235,7 +249,8 @@ def segregation_figure(
     S +/- spread) and ``plateau`` (dict mean, low, high, start, end, optional fluctuation: the
     plateau line, its band and the confidence interval of the mean as an error bar).
     ``stages``: matching list of Stages or None; a curve without a plateau gets the stage band
-    (plateau +/- tolerance) shaded instead.
+    (plateau +/- tolerance) shaded instead. ``floor``: (mean, sd) of S of a random mix, drawn
+    as a dash-dot line.
     """
     fig = Figure(figsize=(7.0, 4.4))
     ax = fig.subplots()
@@ -266,6 +281,8 @@ def segregation_figure(
     if stages is not None and any(s is not None for s in stages):
         ax.plot([], [], "k--", lw=0.9, label="end of fast mixing")
         ax.plot([], [], "k:", lw=1.2, label="start of steady state")
+    if any(c.get("floor") is not None for c in curves):
+        ax.plot([], [], "k-.", lw=1.0, label="S of a random mix")
     if any(c.get("plateau") is not None for c in curves):
         ax.errorbar([], [], yerr=[], fmt="D", ms=4, color="k", capsize=4, label="plateau, 95 % CI")
     ax.legend(frameon=False)

@@ -89,6 +89,7 @@ class ReportOptions:
     radius_source: str = ""  # set per run: where its radius comes from
     cell_auto: Optional[float] = None  # set per run: the cell --cell auto gives
     cell: Optional[float] = PAPER_CELL  # None: --cell auto, per run
+    command: Optional[str] = None  # the command line, quoted in the summary
     cell_default: bool = False  # the cell is the default, not given (said in errors)
     origin: Tuple[float, float] = (0.0, 0.0)
     dt: Optional[float] = None
@@ -191,7 +192,7 @@ def _segregation(
         L,
         series,
         detect_stages(x, series.array("S")),
-        time_source=(f"dt = {ta.dt} s" if ta.dt else "no time step known")
+        time_source=(f"dt = {ta.dt:.4g} s" if ta.dt else "no time step known")
         + (f", {ta.rpm:g} rpm" if ta.rpm else ", rotation rate unknown"),
     )
     res.radius = o.geometry.radius
@@ -213,6 +214,31 @@ def _segregation(
     return res
 
 
+def _distinct(values: Sequence[Optional[float]], decimals: int) -> List[str]:
+    """Values formatted with the fewest decimals (at least ``decimals``, at most 6) that keep
+    distinct values distinct, so two frames never get the same label."""
+    known = [v for v in values if v is not None]
+    d = decimals
+    while d < 6 and len({f"{v:.{d}f}" for v in known}) < len(set(known)):
+        d += 1
+    return ["" if v is None else f"{v:.{d}f}" for v in values]
+
+
+def _when_labels(rows: Sequence[Dict], steps: Sequence[int]) -> List[str]:
+    """``t = 4.0 s (0.07 rev)`` per snapshot step, distinct for distinct frames; ``step N``
+    where the time is unknown."""
+
+    def val(r, key):
+        return None if r.get(key) in (None, "") else float(r[key])
+
+    t = _distinct([val(r, "time") for r in rows], 1)
+    rev = _distinct([val(r, "revolutions") for r in rows], 2)
+    return [
+        (f"t = {tt} s" if tt else f"step {s}") + (f" ({rr} rev)" if rr else "")
+        for s, tt, rr in zip(steps, t, rev)
+    ]
+
+
 def _snapshots(
     res: _RunResult,
     frames: Dict[int, ParticleFrame],
@@ -224,26 +250,22 @@ def _snapshots(
 ) -> None:
     L = res.label
     t_of = {int(r["step"]): r for r in res.series.rows}
-    for s in snaps:
-        if s not in frames:
-            continue
-        r = t_of.get(s, {})
-        when = f"t = {float(r['time']):.1f} s" if r.get("time") not in (None, "") else f"step {s}"
-        if r.get("revolutions") not in (None, ""):
-            when += f" ({float(r['revolutions']):.2f} rev)"
+    steps = [s for s in snaps if s in frames]
+    rows = [t_of.get(s, {}) for s in steps]
+    for s, r, when in zip(steps, rows, _when_labels(rows, steps)):
         name = f"snapshot_{L}_{s}.png"
         s_txt = f"S = {float(r['S']):.3f}" if r.get("S") not in (None, "") else "no particles"
         particle_figure(
             frames[s],
             o.species,
             o.geometry,
-            f"{L}: {when}, {s_txt}",
+            f"{L}: {when}\n{s_txt}",
             check_writable(out / name, force),
             dpi=o.dpi,
         )
         res.figures.append((f"{L}, {when}", name))
         bar.update()
-        res.panels.append((frames[s], f"{L}: {when}\n{s_txt}"))
+        res.panels.append((frames[s], f"{L}\n{when}\n{s_txt}"))
 
 
 def _final_frame(
@@ -272,6 +294,7 @@ def _final_frame(
         f"{L}: final local composition, S = {cs.index():.3f}",
         check_writable(out / name, force),
         dpi=o.dpi,
+        tracked=o.species.tracked_label(),
     )
     res.figures.append((f"{L}, local composition of the final frame (segregation cells)", name))
     bar.update()
@@ -393,9 +416,18 @@ def _run_one(run: RunFolder, out: Path, o: ReportOptions, force: bool) -> _RunRe
 
 
 def _segregation_overlay(
-    found: Sequence[GroupFindings], xlabel: str, out: Path, o: ReportOptions, force: bool
+    found: Sequence[GroupFindings],
+    xlabel: str,
+    out: Path,
+    o: ReportOptions,
+    force: bool,
+    floors: Dict[str, Tuple[float, float]],
 ) -> Tuple[str, str]:
     curves, stages = group_curves(found)
+    for g, cur in zip(found, curves):  # random-mix floor: of the run, or the members' mean
+        fl = [floors[m.label] for m in g.members if m.label in floors]
+        if fl and len(fl) == len(g.members):
+            cur["floor"] = (float(np.mean([f[0] for f in fl])), float(np.mean([f[1] for f in fl])))
     segregation_figure(
         curves,
         check_writable(out / "segregation.png", force),
@@ -520,7 +552,8 @@ def _write_report(
     found, checks = paper_checks(_groups(results, groups))
     xls = {r.series.x()[1] for r in results}
     xlabel = xls.pop() if len(xls) == 1 else "x"
-    figs = [_segregation_overlay(found, xlabel, out, options, force)]
+    floors = {r.label: r.random_floor for r in results if r.random_floor}
+    figs = [_segregation_overlay(found, xlabel, out, options, force, floors)]
     figs += _snapshot_grid(results, out, options, force)
     more, pats, fstats = _tables(results, out, force)
     figs += more

@@ -31,7 +31,8 @@ FIGURE_CAPTION = (
     "of steady state; horizontal line: plateau mean over its window; shaded: for one run the "
     "frame fluctuation (+/- 1 s.d. of the frames in the window), for an ensemble the member "
     "spread (+/- 1 s.d. across members at each frame, members as thin lines); diamond with bar: "
-    "the plateau mean's 95 % confidence interval (the uncertainty of the mean)"
+    "the plateau mean's 95 % confidence interval (the uncertainty of the mean); dash-dot: S of a "
+    "random mix of the final frame, the floor of perfect mixing with these cells"
 )
 
 PLATEAU_COLUMNS = [

@@ -70,6 +70,13 @@ class SpeciesSpec:
         if self.d_small is not None and not self.d_small > 0:
             raise OptionError(f"small diameter must be > 0 (m), got {self.d_small!r}")
 
+    def tracked_label(self) -> str:
+        """The tracked species in words: 'large particles', 'type 1 particles', ..."""
+        if self.by == "radius":
+            return f"{self.tracked} particles"
+        t = sorted(self.types)
+        return f"type{'s' if len(t) > 1 else ''} {', '.join(map(str, t))} particles"
+
     def radii(self, frame: ParticleFrame) -> np.ndarray:
         if frame.radius is not None:
             return frame.radius

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import html
+import re
 import sys
 from pathlib import Path
 from typing import Dict, List
@@ -26,8 +27,8 @@ def _md_header(results: List, o) -> List[str]:
     from . import __version__
 
     made = (
-        f"Made by drumpost {__version__}: `drumpost {' '.join(sys.argv[1:])}`"
-        if Path(sys.argv[0]).name == "drumpost"
+        f"Made by drumpost {__version__}: `{o.command}`"
+        if getattr(o, "command", None)
         else f"Made by drumpost {__version__}."
     )
     tracked = (
@@ -139,6 +140,40 @@ def _md_checks(checks) -> List[str]:
     return md
 
 
+#: what each CSV of a report holds (by file name; ``segregation_<label>.csv`` by prefix)
+CSV_DESCRIPTIONS = {
+    "stages.csv": "mixing stages of each run (stage rule)",
+    "plateaus.csv": "plateau means with standard error and 95 % interval",
+    "members.csv": "ensemble members",
+    "pattern.csv": "final pattern of each run (petal / moon / mixed, amplitudes)",
+    "force_stats.csv": "force-network statistics of the last pair frame",
+    "checks.csv": "the paper's qualitative findings, checked",
+}
+
+
+def _md_data_files(out: Path) -> List[str]:
+    csvs = sorted(p.name for p in out.glob("*.csv"))
+    if not csvs:
+        return []
+    md = ["", "## Data files", ""]
+    for name in csvs:
+        what = CSV_DESCRIPTIONS.get(name)
+        if what is None and name.startswith("segregation_"):
+            what = (
+                f"S per frame of run {name[len('segregation_') : -4]} (step, time, revolutions, S)"
+            )
+        md.append(f"- [{name}]({name})" + (f": {what}" if what else ""))
+    return md
+
+
+def _with_contents(md: List[str]) -> List[str]:
+    """A contents list of the ``##`` sections, after the header paragraph."""
+    heads = [ln[3:] for ln in md if ln.startswith("## ")]
+    at = next((i for i, ln in enumerate(md) if ln.startswith("## ")), len(md))
+    toc = ["", "## Contents", ""] + [f"- [{h}](#{slug(h)})" for h in heads]
+    return md[:at] + toc[1:] + [""] + md[at:]
+
+
 def write_summary(
     out: Path, results: List, figs, checks, fstats, pats, o, force: bool, groups_md=()
 ) -> Path:
@@ -149,10 +184,12 @@ def write_summary(
     problems = [(r.label, p) for r in results for p in r.problems]
     if problems:
         md += ["", "## Not produced", ""] + [f"- {lab}: {p}" for lab, p in problems]
+    md += _md_data_files(out)
     md += ["", "## Figures", ""]
     allfigs = figs + [f for r in results for f in r.figures]
     for cap, name in allfigs:
         md += [f"### {cap}", "", f"![{cap}]({name})", ""]
+    md = _with_contents(md)
     md_path = check_writable(out / "summary.md", force)
     md_path.write_text("\n".join(md) + "\n")
     _write_html(out, md, allfigs, force)
@@ -161,48 +198,79 @@ def write_summary(
     return md_path
 
 
-def _write_html(out: Path, md: List[str], figs, force: bool) -> None:
+_CODE = re.compile(r"`([^`]+)`")
+_LINK = re.compile(r"\[([^\]]+)\]\(([^)\s]+)\)")
+
+
+def slug(title: str) -> str:
+    """The anchor of a heading, as GitHub makes it: lower case, punctuation dropped, spaces to
+    hyphens."""
+    return re.sub(r"[^\w\- ]", "", title.strip().lower()).replace(" ", "-")
+
+
+def inline_html(text: str) -> str:
+    """One line of the summary's Markdown as HTML: escaped, `code` and [text](link) rendered."""
+    out = html.escape(text, quote=False)
+    out = _CODE.sub(r"<code>\1</code>", out)
+    return _LINK.sub(lambda m: f'<a href="{html.escape(m.group(2))}">{m.group(1)}</a>', out)
+
+
+def _table_row(line: str, head: bool) -> str:
+    tag = "th" if head else "td"
+    cells = [inline_html(c.strip()) for c in line.strip().strip("|").split("|")]
+    return "<tr>" + "".join(f"<{tag}>{c}</{tag}>" for c in cells) + "</tr>"
+
+
+def _html_line(line: str) -> str:
+    if line.startswith("!["):
+        cap, name = line[2:].split("](")
+        src = html.escape(name[:-1])
+        return f'<figure><a href="{src}"><img src="{src}" alt="{html.escape(cap)}"></a></figure>'
+    for prefix, tag in (("### ", "h3"), ("## ", "h2"), ("# ", "h1")):
+        if line.startswith(prefix):
+            title = line[len(prefix) :]
+            return f'<{tag} id="{slug(title)}">{inline_html(title)}</{tag}>'
+    return f"<p>{inline_html(line)}</p>" if line else ""
+
+
+def markdown_html(md: List[str]) -> List[str]:
+    """The summary's Markdown subset (headings, paragraphs, lists, tables, images) as HTML."""
     body: List[str] = []
-    in_table = False
+    block = None  # "table" or "ul" while one is open
     for line in md:
-        if line.startswith("|"):
-            cells = [html.escape(c.strip()) for c in line.strip("|").split("|")]
-            if set("".join(cells)) <= {"-"}:
-                continue
-            if not in_table:
-                body.append("<table>")
-                in_table = True
-                body.append("<tr>" + "".join(f"<th>{c}</th>" for c in cells) + "</tr>")
-            else:
-                body.append("<tr>" + "".join(f"<td>{c}</td>" for c in cells) + "</tr>")
-            continue
-        if in_table:
-            body.append("</table>")
-            in_table = False
-        if line.startswith("!["):
-            cap, name = line[2:].split("](")
-            body.append(
-                f'<figure><img src="{html.escape(name[:-1])}" alt="{html.escape(cap)}"></figure>'
-            )
-        elif line.startswith("### "):
-            body.append(f"<h3>{html.escape(line[4:])}</h3>")
-        elif line.startswith("## "):
-            body.append(f"<h2>{html.escape(line[3:])}</h2>")
-        elif line.startswith("# "):
-            body.append(f"<h1>{html.escape(line[2:])}</h1>")
-        elif line.startswith("- "):
-            body.append(f"<p>&bull; {html.escape(line[2:])}</p>")
+        kind = "table" if line.startswith("|") else "ul" if line.startswith("- ") else None
+        if block and kind != block:
+            body.append(f"</{block}>")
+            block = None
+        if kind == "table":
+            if set(line.replace("|", "").strip()) <= {"-"}:
+                continue  # the header separator
+            body.append(_table_row(line, head=block is None) if block else "<table>")
+            if block is None:
+                body[-1] += _table_row(line, head=True)
+                block = "table"
+        elif kind == "ul":
+            if block is None:
+                body.append("<ul>")
+                block = "ul"
+            body.append(f"<li>{inline_html(line[2:])}</li>")
         elif line:
-            body.append(f"<p>{html.escape(line)}</p>")
-    if in_table:
-        body.append("</table>")
+            body.append(_html_line(line))
+    if block:
+        body.append(f"</{block}>")
+    return body
+
+
+def _write_html(out: Path, md: List[str], figs, force: bool) -> None:
     style = (
         "body{font-family:sans-serif;max-width:1000px;margin:auto;padding:1em}"
         "table{border-collapse:collapse}td,th{border:1px solid #ccc;padding:3px 8px}"
-        "img{max-width:100%}"
+        "img{max-width:100%}code{background:#f2f2f2;padding:0 3px}h3{font-size:1em}"
     )
     page = (
         f"<!DOCTYPE html><html><head><meta charset='utf-8'><title>drumpost report</title>"
-        f"<style>{style}</style></head><body>\n" + "\n".join(body) + "\n</body></html>\n"
+        f"<style>{style}</style></head><body>\n"
+        + "\n".join(markdown_html(md))
+        + "\n</body></html>\n"
     )
     check_writable(out / "summary.html", force).write_text(page)

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import shlex
 import sys
 import warnings
 from typing import Optional, Sequence
@@ -33,6 +34,7 @@ def build_parser() -> argparse.ArgumentParser:
 
 def main(argv: Optional[Sequence[str]] = None) -> int:
     args = build_parser().parse_args(argv)
+    args.command_line = "drumpost " + shlex.join(sys.argv[1:] if argv is None else list(argv))
 
     def show(message, category, filename, lineno, file=None, line=None) -> None:
         print(f"drumpost {args.command}: warning: {message}", file=sys.stderr)

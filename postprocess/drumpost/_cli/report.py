@@ -72,6 +72,7 @@ def run(a) -> int:
         ),
         cell=c.cell_option(a)[0],
         cell_default=c.cell_option(a)[1],
+        command=getattr(a, "command_line", None),
         radius_from_log=a.radius is None,
         origin=c.origin(a),
         dt=a.dt,

@@ -87,6 +87,6 @@ def run(a) -> int:
         if p.name.startswith("snapshot"):
             particle_figure(fr, sp, geo, title, p)
         else:
-            composition_figure(cs, geo, title, p)
+            composition_figure(cs, geo, title, p, tracked=sp.tracked_label())
         print(p)
     return 0

@@ -107,7 +107,8 @@ def run_rung(rung: Rung, runs: Path, revolutions: float, out_every_rev: float, n
                "-var", "casedir", str(casedir), "-var", "preset", "test",
                "-var", "rundir", str(rundir), "-var", "kn", repr(rung.kn), "-var", "dt", repr(rung.dt()),
                "-var", "D", repr(rung.D), "-var", "revolutions", repr(revolutions),
-               "-var", "out_every_rev", repr(out_every_rev), "-echo", "none", "-log", "none"]
+               "-var", "out_every_rev", repr(out_every_rev), "-echo", "none", "-log", "none",
+               "-var", "overwrite", "1"]  # an unfinished earlier attempt of the rung is replaced
         if rung.seeds:
             cmd += ["-var", "seed_small", str(rung.seeds[0]), "-var", "seed_large", str(rung.seeds[1])]
         cmd += ["-var", "meshdir", str(_mesh_dir(rung.D, runs, casedir.parent / "meshes"))]

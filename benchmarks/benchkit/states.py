@@ -72,7 +72,8 @@ def demo_state(cache: Path, preset: str = "demo") -> Path:
     mesh = drum_mesh(cache, diameter)
     rundir = cache / f"case_{preset}"
     run_scene(REPO / "cases" / "drum_dry.in",
-              {"preset": preset, "revolutions": 0, "rundir": rundir, "meshdir": mesh.parent},
+              {"preset": preset, "revolutions": 0, "rundir": rundir, "meshdir": mesh.parent,
+               "overwrite": 1},  # a folder left by an earlier attempt is replaced
               cache / f"make_{preset}", parse=False)
     dump = rundir / "particles_0.dump"
     write_data_from_dump(dump, state)

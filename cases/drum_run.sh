@@ -25,10 +25,17 @@ set -u
 
 ERR="drum: ERROR:"
 
+# OUT gets written through a temporary file; its folder is created if missing.  A refusal
+# removes OUT itself before it quits (nothing is left beside the run folder).
+put() {  # $1 = OUT, stdin = content
+  mkdir -p "$(dirname "$1")" 2>/dev/null
+  cat > "$1.tmp" && mv -f "$1.tmp" "$1"
+}
+
 refuse() {  # $1 = OUT, rest = message (no double quotes, no dollar signs)
   out="$1"; shift
   msg=$(printf '%s' "$*" | tr -d '"$')
-  printf 'print "%s %s"\nquit\n' "$ERR" "$msg" > "$out.tmp" && mv -f "$out.tmp" "$out"
+  printf 'print "%s %s"\nshell rm -f %s\nquit\n' "$ERR" "$msg" "$out" | put "$out"
   exit 0
 }
 
@@ -81,6 +88,7 @@ changed_params() {
 check() {
   out="$1" rundir="$2" resume="$3" overwrite="$4"; shift 4
   hint="use a new -var rundir DIR, -var overwrite 1 to replace it, or -var resume 1 to continue it"
+  case "$rundir" in */) refuse "$out" "rundir $rundir ends with a slash: give the folder without it" ;; esac
   case "$resume$overwrite" in 00|01|10) ;; *)
     refuse "$out" "resume = $resume, overwrite = $overwrite: each must be 0 or 1, not both 1" ;; esac
   st=none
@@ -96,7 +104,7 @@ check() {
     [ -z "$ck" ] && refuse "$out" "resume 1: $rundir has no complete checkpoint yet (checkpoints.txt), nothing to resume: start it again with -var overwrite 1"
     set -- $ck
     printf 'variable rd_resume equal 1\nvariable ckpt_step equal %s\nvariable ckpt_file string %s\n' \
-      "$1" "$rundir/$2" > "$out.tmp" && mv -f "$out.tmp" "$out"
+      "$1" "$rundir/$2" | put "$out"
     exit 0
   fi
   if [ -d "$rundir" ] && [ -n "$(ls -A "$rundir" 2>/dev/null)" ]; then
@@ -112,8 +120,8 @@ check() {
   fi
   mkdir -p "$rundir" 2>/dev/null || refuse "$out" "cannot create run folder $rundir"
   write_params "$rundir/run.params" "$@"
-  printf 'variable rd_resume equal 0\nvariable ckpt_step equal 0\nvariable ckpt_file string none\n' \
-    > "$out.tmp" && mv -f "$out.tmp" "$out"
+  printf 'variable rd_resume equal 0\nvariable ckpt_step equal 0\nvariable ckpt_file string none\n' |
+    put "$out"
 }
 
 cmd="${1:-}"
@@ -122,7 +130,7 @@ case "$cmd" in
   check) check "$@" ;;
   require)
     out="$1" file="$2"; shift 2
-    if [ -f "$file" ]; then : > "$out"; else refuse "$out" "$*"; fi ;;
+    if [ -f "$file" ]; then put "$out" < /dev/null; else refuse "$out" "$*"; fi ;;
   mark)
     rundir="$1" step="$2" revs="$3" file="$4"
     [ -f "$file" ] || { echo "drum_run.sh: $file missing, no checkpoint line" >&2; exit 1; }

@@ -88,28 +88,33 @@ class LogInfo:
         return None
 
 
+def _thermo_row(line: str, ncol: int) -> Optional[List[float]]:
+    vals = line.split()
+    if len(vals) != ncol:
+        return None
+    try:
+        return [float(v) for v in vals]
+    except ValueError:
+        return None
+
+
 def _parse_thermo(lines: List[str]) -> Dict[str, np.ndarray]:
+    """Thermo blocks: a ``Step ...`` header and its numeric rows up to ``Loop time`` (or the next
+    header, or the end). Other lines inside a block -- ``fix print`` output such as the cases'
+    progress lines, warnings, a row cut short by a killed run -- are skipped."""
     blocks: List[tuple] = []
-    i = 0
-    while i < len(lines):
-        parts = lines[i].split()
-        if parts and parts[0] == "Step":
-            names = parts
-            rows = []
-            i += 1
-            while i < len(lines):
-                vals = lines[i].split()
-                if len(vals) != len(names):
-                    break
-                try:
-                    rows.append([float(v) for v in vals])
-                except ValueError:
-                    break
-                i += 1
-            if rows:
+    names: Optional[List[str]] = None
+    rows: List[List[float]] = []
+    for line in [*lines, "Loop time"]:
+        parts = line.split()
+        if parts and (parts[0] == "Step" or line.startswith("Loop time")):
+            if names is not None and rows:
                 blocks.append((names, np.array(rows)))
-            continue
-        i += 1
+            names, rows = (parts if parts[0] == "Step" else None), []
+        elif names is not None:
+            row = _thermo_row(line, len(names))
+            if row is not None:
+                rows.append(row)
     if not blocks:
         return {}
     return _merge_blocks(blocks)

@@ -132,7 +132,8 @@ def thermo(rows) -> str:
 
 def test_resumed_log_reads_as_one_series_later_segment_wins(tmp_path):
     # segment 1 runs 0..300 and is killed (last row cut); segment 2 resumes at step 200 from a
-    # checkpoint and repeats 200..300 with its own values, then continues to 400
+    # checkpoint and repeats 200..300 with its own values, then continues to 400 (a progress
+    # line of fix print between its thermo rows)
     log = tmp_path / "log.liggghts"
     log.write_text(
         "LIGGGHTS (Version LIGGGHTS-PUBLIC 3.8.0)\ntimestep 0.001\n"
@@ -142,7 +143,9 @@ def test_resumed_log_reads_as_one_series_later_segment_wins(tmp_path):
         + "400 0.4"  # killed while writing
         + "\ndrum: resumed at step 200 of 400 from runs/x/checkpoint.0.restart\n"
         + "LIGGGHTS (Version LIGGGHTS-PUBLIC 3.8.0)\ntimestep 0.001\n"
-        + thermo([(200, 0.2, 0.02), (300, 0.3, 0.03), (400, 0.4, 0.04)])
+        + thermo([(200, 0.2, 0.02), (300, 0.3, 0.03)])
+        + "drum: progress 80.0 % (0.03 of 0.04 rev, step 320), 203 steps/s, ETA 0 h\n"
+        + "400 0.4 0.04\nLoop time of 2 on 1 procs\n"
     )
     info = parse_log(log)
     np.testing.assert_array_equal(info.thermo["Step"], [0, 100, 200, 300, 400])

@@ -17,10 +17,11 @@
 // stable, energy bounded) and diverge for a > 2.  Solving (*) for h gives the critical step
 //     h_crit = 4 m / (c + sqrt(c^2 + 4 k m))
 //            = (2/omega_0) (sqrt(1 + zeta^2) - zeta),   omega_0 = sqrt(k/m), zeta = c/(2 sqrt(k m))
-// which reduces to 2/omega_0 for an undamped spring and to 2 m / c for a pure dashpot
-// (c h / m < 2: the explicit limit of the liquid-bridge viscous term). A dashpot acting in
-// parallel with a spring adds its c to the same condition (*), so the liquid-bridge dashpot of a
-// touching pair (d clamped to d_min) and the normal spring-dashpot are checked together.
+// which reduces to 2/omega_0 for an undamped spring and to 2 m / c for a pure explicit dashpot
+// (c h / m < 2). The liquid bridge's viscous dashpot is not limited by (*): the adapter integrates
+// it implicitly (kernels/liquid_bridge_toroidal.h, "Time integration"), stable at any step; in
+// parallel with a spring it only requires k h^2/m + 2 c_n h/m <= 2, which the spring's own
+// allowed fraction (0.2 of h_crit) keeps.
 // The "pi/omega" criterion of DEM practice is NOT a stability bound: pi/omega_d
 // (omega_d = omega_0 sqrt(1 - zeta^2)) is the contact duration, which must be resolved by many
 // steps for accuracy; h_crit/t_contact = 2/pi (sqrt(1+zeta^2) - zeta) sqrt(1 - zeta^2) <= 0.64.
@@ -72,16 +73,6 @@ inline double contact_duration(double k, double c, double m)
     const double zeta = c / (2.0 * std::sqrt(k * m));
     if (zeta >= 1.0) return kInfinity;
     return kPi / (omega0 * std::sqrt(1.0 - zeta * zeta));
-}
-
-// Dashpot coefficient of the paper's viscous bridge term at (or below) the clamp distance d_min,
-// in its lubrication limit (Gao et al. 2011, Eq. 4, second term, for rho2^2 >> d R*):
-//   c = 6 pi mu R*^2 / d_min  [kg/s],  mu [Pa s], R* = ri rj/(ri + rj) [m] (wall: ri), d_min [m].
-// It is the largest value the term takes (smaller necks and wider gaps give less).
-inline double viscous_bridge_dashpot(double mu, double Rstar, double d_min)
-{
-    if (!(mu > 0.0) || !(d_min > 0.0)) return 0.0;
-    return 6.0 * kPi * mu * Rstar * Rstar / d_min;
 }
 
 // R*, m* and the inertias of the elements: kernels/contact_geometry.h (rj, mj <= 0: a wall).

@@ -359,13 +359,6 @@ inline double implicit_compliance(double n_i, double n_j, double dt, double inv_
     return n * dt * inv_meff;
 }
 
-// Dashpot coefficient of the viscous term at d <= d_min for a large neck:
-// c = 6 pi mu R*^2 / d_min [kg/s] (lubrication_dashpot with R* = r1/(1 + r1 k2)).
-inline double viscous_dashpot_limit(double r1, double k2, double mu, double d_min)
-{
-    return lubrication_dashpot(mu, r1 / (1.0 + r1 * k2), d_min);
-}
-
 // Warm-start state kept per bridge (contact history in LIGGGHTS).
 struct WarmStart {
     double beta1;   // last converged filling angle on sphere 1 [rad]; <= 0: none

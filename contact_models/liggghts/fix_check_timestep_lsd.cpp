@@ -43,17 +43,6 @@ namespace {
 
 const char *const kStyle = "check/timestep/lsd";
 
-// Name of the liquid-bridge cohesion model and of its properties (docs/liquid-bridge.md).
-const char *const kBridgeModel = "liquid_bridge";
-const char *const kBridgeViscosity = "fluidViscosity";          // scalar [Pa s]
-const char *const kBridgeDmin = "minSeparationDistance";        // scalar [m]
-
-FixPropertyGlobal *scalar_property(Modify *modify, const char *name, const char *caller)
-{
-  return static_cast<FixPropertyGlobal *>(
-      modify->find_fix_property(name, "property/global", "scalar", 0, 0, caller, false));
-}
-
 double parse_fraction(Error *error, const char *kw, const char *s)
 {
   char *end = NULL;
@@ -84,9 +73,8 @@ double parse_nonnegative(Error *error, const char *kw, const char *s)
 
 FixCheckTimestepLSD::FixCheckTimestepLSD(LAMMPS *lmp, int narg, char **arg)
   : Fix(lmp, narg, arg),
-    warnflag_(false), warn_unread_(false), f_spring_(0.2), f_viscous_(0.5), f_travel_(1.0),
-    vmax_user_(0.0),
-    mu_user_(-1.0), dmin_user_(-1.0), ntypes_(0), limiting_(-1), ratio_safe_(0.0)
+    warnflag_(false), warn_unread_(false), f_spring_(0.2), f_travel_(1.0), vmax_user_(0.0),
+    ntypes_(0), limiting_(-1), ratio_safe_(0.0)
 {
   int every = 1000;
   for (int iarg = 3; iarg < narg; iarg += 2) {
@@ -107,17 +95,10 @@ FixCheckTimestepLSD::FixCheckTimestepLSD(LAMMPS *lmp, int narg, char **arg)
       else error->all(FLERR, "fix check/timestep/lsd: unknown_properties must be error or warn");
     } else if (strcmp(kw, "spring_fraction") == 0) {
       f_spring_ = parse_fraction(error, kw, val);
-    } else if (strcmp(kw, "viscous_fraction") == 0) {
-      f_viscous_ = parse_fraction(error, kw, val);
     } else if (strcmp(kw, "travel_fraction") == 0) {
       f_travel_ = parse_fraction(error, kw, val);
     } else if (strcmp(kw, "vmax") == 0) {
       vmax_user_ = parse_nonnegative(error, kw, val);
-    } else if (strcmp(kw, "viscosity") == 0) {
-      mu_user_ = parse_nonnegative(error, kw, val);
-    } else if (strcmp(kw, "d_min") == 0) {
-      dmin_user_ = parse_nonnegative(error, kw, val);
-      if (!(dmin_user_ > 0.0)) error->all(FLERR, "fix check/timestep/lsd: d_min must be > 0 m");
     } else if (strcmp(kw, "every") == 0) {
       const double e = parse_nonnegative(error, kw, val);
       if (e != std::floor(e) || e > 1e9)
@@ -126,7 +107,8 @@ FixCheckTimestepLSD::FixCheckTimestepLSD(LAMMPS *lmp, int narg, char **arg)
     } else {
       char msg[300];
       snprintf(msg, sizeof msg, "fix %s: unknown keyword '%s' (allowed: warn unknown_properties "
-               "spring_fraction viscous_fraction travel_fraction vmax viscosity d_min every)", kStyle, kw);
+               "spring_fraction travel_fraction vmax every; the liquid bridge's viscous dashpot is implicit "
+               "and has no step limit)", kStyle, kw);
       error->all(FLERR, msg);
     }
   }
@@ -245,7 +227,6 @@ struct ContactInstance {
   PairGran *pg = NULL;       // the pair style, or
   FixWallGran *fwg = NULL;   // one fix wall/gran
   bool lsd = false;          // model lsd (with tangential lsd and rolling_friction lsd)
-  bool bridge = false;       // cohesion liquid_bridge
 };
 
 ContactInstance contact_instance(Force *force, Fix *wall_fix, bool is_pair_style)
@@ -259,8 +240,9 @@ ContactInstance contact_instance(Force *force, Fix *wall_fix, bool is_pair_style
   };
   // an unknown model name maps to id 0 (= "off") in LIGGGHTS' factory: test "off" first; the
   // three lsd keywords come together (detail/lsd_coupling.h)
+  // (cohesion liquid_bridge has no term: its viscous dashpot is integrated implicitly, stable at
+  // any step, kernels/liquid_bridge_toroidal.h; the model prints its c dt/m*)
   c.lsd = match("normal", "lsd");
-  c.bridge = c.lsd && !match("cohesion", "off") && match("cohesion", kBridgeModel);
   return c;
 }
 
@@ -302,9 +284,6 @@ void FixCheckTimestepLSD::add_contact_terms(Fix *wall_fix, bool is_pair_style)
       wetdem_liggghts::read_lsd_properties(lmp, registry, wetdem_liggghts::kLsdAll),
       [](const wetdem::LsdPairProperties &p) { return wetdem::lsd_pair_coefficients(p); });
 
-  double mu_b = 0.0, dmin_b = 0.0;
-  if (c.bridge) bridge_parameters(mu_b, dmin_b);
-
   std::vector<int> present;
   for (int t = 1; t <= ntypes_; ++t)
     if (stats_[t].count > 0.0) present.push_back(t);
@@ -320,7 +299,6 @@ void FixCheckTimestepLSD::add_contact_terms(Fix *wall_fix, bool is_pair_style)
         wetdem::geometry::rolling_inertia(si.a_min, wall ? 0.0 : stats_[j].a_min)};
     const wetdem::LsdPairCoefficients &cf = coeff[i * (nreg + 1) + j];
     add_lsd_terms(i, j, wall, cf, g);
-    if (c.bridge && mu_b > 0.0) add_bridge_term(i, j, wall, cf.normal, g, mu_b, dmin_b);
   }
 }
 
@@ -334,37 +312,6 @@ void FixCheckTimestepLSD::add_lsd_terms(int i, int j, bool wall, const wetdem::L
       {"rolling spring-dashpot", s.rolling}, {"twisting spring-dashpot", s.twisting}};
   for (const auto &e : elements)
     if (std::isfinite(e.second)) terms_.push_back({e.first, i, j, wall, e.second, f_spring_});
-}
-
-// viscosity and clamp distance of cohesion liquid_bridge (its properties, or the keywords)
-void FixCheckTimestepLSD::bridge_parameters(double &mu_b, double &dmin_b)
-{
-  const char *caller = kStyle;
-  FixPropertyGlobal *pm = scalar_property(modify, kBridgeViscosity, caller);
-  FixPropertyGlobal *pd = scalar_property(modify, kBridgeDmin, caller);
-  mu_b = mu_user_ >= 0.0 ? mu_user_ : (pm ? pm->compute_scalar() : -1.0);
-  dmin_b = dmin_user_ > 0.0 ? dmin_user_ : (pd ? pd->compute_scalar() : -1.0);
-  if (mu_b < 0.0 || !(dmin_b > 0.0)) {
-    char msg[400];
-    snprintf(msg, sizeof msg, "fix %s: cohesion %s is used but its viscosity (%s) and clamp "
-             "distance (%s) were not found; give them to the check with the keywords "
-             "viscosity and d_min", kStyle, kBridgeModel, kBridgeViscosity, kBridgeDmin);
-    error->all(FLERR, msg);
-  }
-}
-
-// the liquid-bridge dashpot at d_min, in parallel with the normal spring-dashpot
-void FixCheckTimestepLSD::add_bridge_term(int i, int j, bool wall, const wetdem::NormalLSD &normal,
-                                          const wetdem::geometry::ContactGeometry &g, double mu_b,
-                                          double dmin_b)
-{
-  const double c_n = normal.gamma(g.meff);
-  const double c_v = ts::viscous_bridge_dashpot(mu_b, g.Rstar, dmin_b);
-  char name[160];
-  snprintf(name, sizeof name, "liquid-bridge dashpot at d_min (c dt/m* = %.3g of 2) with "
-           "the normal spring-dashpot", c_v * update->dt / g.meff);
-  terms_.push_back({name, i, j, wall, ts::spring_dashpot_critical_step(normal.kn, c_n + c_v, g.meff),
-                    f_viscous_});
 }
 
 /* ----------------------------------------------------------------------

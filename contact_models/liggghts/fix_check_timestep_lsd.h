@@ -1,7 +1,7 @@
 // fix ID group check/timestep/lsd [keyword value ...]
 //
-// Time-step check of this pack's contact models (normal/tangential/rolling_friction lsd and the
-// liquid-bridge cohesion model), for particle pairs and particle-wall contacts. At the setup of
+// Time-step check of this pack's contact models (normal/tangential/rolling_friction lsd), for
+// particle pairs and particle-wall contacts. At the setup of
 // every run it prints one line (unless identical to the last one printed, as in a bed settled
 // by many short runs): dt, the critical step of the limiting element, its name and
 // types, dt / t_crit, and the largest safe dt. If dt exceeds the allowed fraction of any
@@ -17,14 +17,11 @@
 //                          run, or gives a warning [error]; checked at the setup of every run
 //                          where the pack's lsd models are used
 //   spring_fraction f      allowed dt / t_crit of the spring-dashpot elements [0.2]
-//   viscous_fraction f     allowed dt / t_crit of the liquid-bridge dashpot (with the normal
-//                          spring-dashpot it acts in parallel with) [0.5: c dt/m* <= 1, no
-//                          sign flip of the relative velocity per step; 1.0 = explicit limit]
 //   travel_fraction f      allowed relative travel between two neighbour-list builds / skin [1.0]
 //   vmax v                 particle speed [m/s] assumed at least for the travel term [0]
 //   every N                re-check every N steps (new types inserted, travel) [1000]; 0 = setup only
-//   viscosity mu, d_min d  liquid-bridge viscosity [Pa s] and clamp distance [m] for the bridge
-//                          term when the bridge model's own properties are not found
+// The liquid bridge's viscous dashpot (cohesion liquid_bridge) has no term: it is integrated
+// implicitly, stable at any step (kernels/liquid_bridge_toroidal.h); the model prints its c dt/m*.
 // Output: scalar = dt / (largest safe dt) (> 1: limit exceeded); vector = (t_crit of the
 // limiting element, largest safe dt, dt / t_crit).
 #ifdef FIX_CLASS
@@ -79,9 +76,6 @@ class FixCheckTimestepLSD : public Fix {
   void add_contact_terms(class LAMMPS_NS::Fix *wall_fix, bool is_pair_style);
   void add_lsd_terms(int i, int j, bool wall, const wetdem::LsdPairCoefficients &c,
                      const wetdem::geometry::ContactGeometry &g);
-  void bridge_parameters(double &mu_b, double &dmin_b);
-  void add_bridge_term(int i, int j, bool wall, const wetdem::NormalLSD &normal,
-                       const wetdem::geometry::ContactGeometry &g, double mu_b, double dmin_b);
   void add_travel_term();
   void report_unread_properties();
   void evaluate(bool at_setup);
@@ -90,8 +84,7 @@ class FixCheckTimestepLSD : public Fix {
 
   bool warnflag_;
   bool warn_unread_;      // unknown_properties warn
-  double f_spring_, f_viscous_, f_travel_, vmax_user_;
-  double mu_user_, dmin_user_;
+  double f_spring_, f_travel_, vmax_user_;
   int ntypes_;
   std::vector<TypeStats> stats_;
   std::vector<Term> terms_;

@@ -2,13 +2,16 @@
 // the same kernel as the LIGGGHTS cohesion model `liquid_bridge`.
 //
 //   liquid-bridge --r1 R1 --r2 R2|inf --gap D --theta-deg T --volume V --gamma G
-//                 [--mu MU --vn VN --dmin DMIN]
+//                 [--mu MU --vn VN --dmin DMIN] [--dt DT --meff M [--bridges N]]
 //
 // SI units (m, m^3, N/m, Pa s, m/s). Prints one JSON object with beta1, beta2 [rad],
 // rho1 [m] (signed meridian radius, >0 concave; null for a straight meridian), rho2 [m]
 // (radius of the gorge section), F_static, F_viscous [N, attractive positive; v_n > 0 =
-// separating], d_rupture [m], plus status. Beyond d_rupture every force is exactly 0 and
-// the geometry keys are null. Where the toroidal solution is not valid (status pinched: the
+// separating; F_viscous is the explicit Eq. 4 force c v_n], c_viscous (c of Eq. 4 at this gap
+// and neck) and c_lubrication (6 pi mu R*^2/d_min, its bound) [kg/s], d_rupture [m], plus
+// status; with --dt and --meff also dashpot_number (c_lubrication dt/m*) and F_viscous_implicit,
+// the force the LIGGGHTS model applies (c v_n/(1 + n c dt/m*), n = --bridges). Beyond d_rupture
+// every force is exactly 0 and the geometry keys are null. Where the toroidal solution is not valid (status pinched: the
 // neck closes before d_rupture; volume_too_large: beyond the pendular range) no force is
 // printed (forces and geometry null) and the exit status is 3, with the reason on stderr.
 // Options are "--name value" or "--name=value", each at most once. Exit status 2: bad options.
@@ -25,7 +28,7 @@ namespace {
 
 const char* kUsage =
     "usage: liquid-bridge --r1 R1 --r2 R2|inf --gap D --theta-deg T --volume V --gamma G\n"
-    "                     [--mu MU] [--vn VN] [--dmin DMIN]\n"
+    "                     [--mu MU] [--vn VN] [--dmin DMIN] [--dt DT --meff M [--bridges N]]\n"
     "Toroidal pendular liquid bridge (Gao et al. 2011, Eq. 4), SI units:\n"
     "  --r1         radius of particle 1 [m], > 0\n"
     "  --r2         radius of particle 2 [m], > 0, or 'inf' for a plane wall\n"
@@ -36,8 +39,12 @@ const char* kUsage =
     "  --mu         liquid viscosity [Pa s], >= 0 (default 0)\n"
     "  --vn         relative normal velocity [m/s], > 0 separating (default 0)\n"
     "  --dmin       viscous clamp distance d_min [m], > 0 (default 1e-5)\n"
+    "  --dt         time step [s], > 0 (with --meff: implicit viscous force of the model)\n"
+    "  --meff       effective mass m* of the pair [kg], > 0 (sphere-wall: the sphere's mass)\n"
+    "  --bridges    n, the larger bridge count of the two particles, >= 1 (default 1)\n"
     "Options: --name value or --name=value, each at most once.\n"
-    "Prints one JSON object: beta1 beta2 rho1 rho2 F_static F_viscous d_rupture status\n"
+    "Prints one JSON object: beta1 beta2 rho1 rho2 F_static F_viscous c_viscous c_lubrication\n"
+    "[dashpot_number F_viscous_implicit] d_rupture status\n"
     "(forces attractive positive; 0 beyond d_rupture = (1 + theta/2) V^(1/3)).\n"
     "Exit status 3, forces null: no valid toroidal bridge (status pinched or volume_too_large).\n";
 
@@ -70,13 +77,15 @@ int main(int argc, char** argv)
 {
     using namespace wetdem::liquid_bridge;
     double r1 = NAN, r2 = NAN, gap = NAN, theta_deg = NAN, volume = NAN, gamma = NAN;
-    double mu = 0.0, vn = 0.0, dmin = 1e-5;
+    double mu = 0.0, vn = 0.0, dmin = 1e-5, dt = NAN, meff = NAN, nbridges = 1.0;
     bool r2_inf = false;
 
-    const char* names[] = {"--r1", "--r2", "--gap", "--theta-deg", "--volume", "--gamma",
-                           "--mu", "--vn", "--dmin"};
-    double* targets[] = {&r1, &r2, &gap, &theta_deg, &volume, &gamma, &mu, &vn, &dmin};
-    bool seen[9] = {false};
+    const int nopt = 12;
+    const char* names[nopt] = {"--r1", "--r2", "--gap", "--theta-deg", "--volume", "--gamma",
+                               "--mu", "--vn", "--dmin", "--dt", "--meff", "--bridges"};
+    double* targets[nopt] = {&r1, &r2, &gap, &theta_deg, &volume, &gamma, &mu, &vn, &dmin,
+                             &dt, &meff, &nbridges};
+    bool seen[nopt] = {false};
     for (int i = 1; i < argc; ++i) {
         std::string a = argv[i];
         if (a == "--help" || a == "-h") {
@@ -92,7 +101,7 @@ int main(int argc, char** argv)
             has_inline = true;
         }
         int which = -1;
-        for (int k = 0; k < 9; ++k)
+        for (int k = 0; k < nopt; ++k)
             if (a == names[k]) which = k;
         if (which < 0) return fail(argv[i], "unknown argument");
         if (seen[which]) return fail(names[which], "given more than once");
@@ -116,6 +125,10 @@ int main(int argc, char** argv)
     if (!(gamma >= 0.0)) return fail("--gamma", "required, must be >= 0");
     if (!(mu >= 0.0)) return fail("--mu", "must be >= 0");
     if (!(dmin > 0.0)) return fail("--dmin", "must be > 0");
+    const bool implicit = !std::isnan(dt) || !std::isnan(meff);
+    if (implicit && !(dt > 0.0)) return fail("--dt", "must be > 0 (needed with --meff)");
+    if (implicit && !(meff > 0.0)) return fail("--meff", "must be > 0 (needed with --dt)");
+    if (!(nbridges >= 1.0)) return fail("--bridges", "must be >= 1");
 
     const double k2 = r2_inf ? 0.0 : 1.0 / r2;
     const double theta = theta_deg * kPi / 180.0;
@@ -134,6 +147,7 @@ int main(int argc, char** argv)
         std::printf("\"beta1\": null, \"beta2\": null, \"rho1\": null, \"rho2\": null, ");
         print_num("F_static", invalid ? NAN : 0.0);
         print_num("F_viscous", invalid ? NAN : 0.0);
+        print_num("c_viscous", invalid ? NAN : 0.0);
     } else {
         print_num("beta1", s.geo.beta1);
         print_num("beta2", beta2_of(s.geo));
@@ -141,6 +155,16 @@ int main(int argc, char** argv)
         print_num("rho2", s.geo.y_star);
         print_num("F_static", s.F_static);
         print_num("F_viscous", viscous_force(p, s.geo.y_star, gap, vn));
+        print_num("c_viscous", viscous_coefficient(p.mu, p.d_min, half_inverse_reduced_radius(r1, k2),
+                                                   s.geo.y_star, gap));
+    }
+    print_num("c_lubrication", lubrication_dashpot(mu, r1 / (1.0 + r1 * k2), dmin));
+    if (implicit) {
+        const double c_lub = lubrication_dashpot(mu, r1 / (1.0 + r1 * k2), dmin);
+        print_num("dashpot_number", dashpot_number(c_lub, dt, meff));
+        const double g = implicit_compliance(nbridges, 0.0, dt, 1.0 / meff);
+        const double fi = s.status == kRuptured ? 0.0 : viscous_force_implicit(p, s.geo.y_star, gap, vn, g);
+        print_num("F_viscous_implicit", invalid ? NAN : fi);
     }
     print_num("d_rupture", s.d_rupture);
     std::printf("\"status\": \"%s\"}\n", status);

@@ -108,6 +108,7 @@ _MODEL_HISTORY = {
         "lb_step",
         "lb_gap",
         "lb_rho2",
+        "lb_invmass",
     ),
     ("cohesion", "off"): (),
     ("rolling_friction", "lsd"): (

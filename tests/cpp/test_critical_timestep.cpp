@@ -116,9 +116,9 @@ TEST(CriticalTimestep, SeedViscousBridgeSitsAt1p8OfTheLimit2)
     const double r1 = 1e-3, r2 = 2e-3;
     const double m1 = rho * 4.0 / 3.0 * kPi * r1 * r1 * r1;
     const double m2 = rho * 4.0 / 3.0 * kPi * r2 * r2 * r2;
-    const double c11 = viscous_bridge_dashpot(mu, effective_radius(r1, r1), dmin);
-    const double c12 = viscous_bridge_dashpot(mu, effective_radius(r1, r2), dmin);
-    const double c1w = viscous_bridge_dashpot(mu, effective_radius(r1, 0.0), dmin);
+    const double c11 = wetdem::liquid_bridge::lubrication_dashpot(mu, effective_radius(r1, r1), dmin);
+    const double c12 = wetdem::liquid_bridge::lubrication_dashpot(mu, effective_radius(r1, r2), dmin);
+    const double c1w = wetdem::liquid_bridge::lubrication_dashpot(mu, effective_radius(r1, 0.0), dmin);
     EXPECT_NEAR(c11 * dt / effective_mass(m1, m1), 1.8, 0.01);
     EXPECT_NEAR(c12 * dt / effective_mass(m1, m2), 1.8, 0.01);
     // sphere-wall: R* = r, m* = m -> twice the pair value, above the explicit limit 2
@@ -133,7 +133,7 @@ TEST(CriticalTimestep, BridgeDashpotBoundsTheKernelsViscousForce)
     // (kernels/liquid_bridge_toroidal.h) over neck radii rho2 and gaps d.
     const double r1 = 1e-3, r2 = 2e-3, mu = 0.1, dmin = 1e-5;
     const auto p = wetdem::liquid_bridge::make_params(r1, 1.0 / r2, 0.0, 0.02, mu, dmin);
-    const double c = viscous_bridge_dashpot(mu, effective_radius(r1, r2), dmin);
+    const double c = wetdem::liquid_bridge::lubrication_dashpot(mu, effective_radius(r1, r2), dmin);
     double best = 0.0;
     for (double rho2 : {1e-5, 1e-4, 3e-4, 1e-3, 3e-3, 1e-2, 1e-1})
         for (double d : {0.0, 1e-6, 1e-5, 2e-5, 1e-4}) {

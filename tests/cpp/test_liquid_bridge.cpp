@@ -217,7 +217,7 @@ TEST(LiquidBridge, ViscousTermLimitsAndClamp)
         EXPECT_EQ(lb::viscous_force(params(kR1, r2, 20.0, 0.0), rho2, 1e-5, vn), 0.0);
     }
     // the dashpot limit of the note: c = 6 pi mu R*^2 / d_min
-    EXPECT_NEAR(lb::viscous_dashpot_limit(1e-3, 1e3, 0.1, 1e-5), 6.0 * kPi * 0.1 * 0.25e-6 / 1e-5, 1e-12);
+    EXPECT_NEAR(lb::lubrication_dashpot(0.1, 0.5e-3, 1e-5), 6.0 * kPi * 0.1 * 0.25e-6 / 1e-5, 1e-12);
 }
 
 // Warm start converges to the same bridge with fewer closed-form evaluations.

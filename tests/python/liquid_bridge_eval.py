@@ -39,8 +39,12 @@ def run_evaluator(
     vn: float | None = None,
     dmin: float | None = None,
     check: bool = True,
+    dt: float | None = None,
+    meff: float | None = None,
+    bridges: float | None = None,
 ) -> dict | subprocess.CompletedProcess:
-    """Run the evaluator once; return the parsed JSON (or the process if check is False)."""
+    """Run the evaluator once; return the parsed JSON (or the process if check is False).
+    With dt and meff it also gives F_viscous_implicit, the force the LIGGGHTS model applies."""
     cmd = [
         str(evaluator_path()),
         "--r1",
@@ -56,7 +60,14 @@ def run_evaluator(
         "--gamma",
         _fmt(gamma),
     ]
-    for name, val in (("--mu", mu), ("--vn", vn), ("--dmin", dmin)):
+    for name, val in (
+        ("--mu", mu),
+        ("--vn", vn),
+        ("--dmin", dmin),
+        ("--dt", dt),
+        ("--meff", meff),
+        ("--bridges", bridges),
+    ):
         if val is not None:
             cmd += [name, _fmt(val)]
     proc = subprocess.run(cmd, capture_output=True, text=True, check=False)

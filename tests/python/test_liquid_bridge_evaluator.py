@@ -67,6 +67,35 @@ def test_viscous_term_sign_clamp_and_lubrication_limit():
     assert 0.0 < b["F_viscous"] < 0.6 * lub
 
 
+def test_implicit_viscous_force_and_dashpot_number():
+    """c_lubrication = 6 pi mu R*^2/d_min, dashpot_number = c_lubrication dt/m*, and the model's
+    implicit force F_viscous/(1 + n c dt/m*) with c = F_viscous/v_n (c_viscous)."""
+    r1, r2, mu, vn, dmin, dt, meff = 1e-3, 2e-3, 0.1, 0.01, 1e-5, 1e-4, 9.3e-6
+    r_star = r1 * r2 / (r1 + r2)
+    base = {
+        "r1": r1,
+        "r2": r2,
+        "theta_deg": 10.0,
+        "volume": 1e-11,
+        "gamma": 0.0209,
+        "mu": mu,
+        "vn": vn,
+        "dmin": dmin,
+    }
+    for n in (1, 3):
+        out = run_evaluator(gap=2e-6, dt=dt, meff=meff, bridges=n, **base)
+        c_lub = 6 * math.pi * mu * r_star**2 / dmin
+        assert out["c_lubrication"] == pytest.approx(c_lub, rel=1e-12)
+        assert out["dashpot_number"] == pytest.approx(c_lub * dt / meff, rel=1e-12)
+        c = out["c_viscous"]
+        assert c == pytest.approx(out["F_viscous"] / vn, rel=1e-12) and 0.0 < c <= c_lub
+        assert out["F_viscous_implicit"] == pytest.approx(
+            c * vn / (1 + n * c * dt / meff), rel=1e-12
+        )
+    plain = run_evaluator(gap=2e-6, **base)
+    assert "F_viscous_implicit" not in plain and "dashpot_number" not in plain
+
+
 @pytest.mark.parametrize(
     "args, name",
     [
@@ -79,6 +108,10 @@ def test_viscous_term_sign_clamp_and_lubrication_limit():
         (["--gamma", "-0.1"], "--gamma"),
         (["--mu", "-1"], "--mu"),
         (["--dmin", "0"], "--dmin"),
+        (["--dt", "1e-4"], "--meff"),
+        (["--meff", "1e-5"], "--dt"),
+        (["--dt", "0", "--meff", "1e-5"], "--dt"),
+        (["--dt", "1e-4", "--meff", "1e-5", "--bridges", "0"], "--bridges"),
         (["--r1", "abc"], "--r1"),
         (["--bogus", "1"], "--bogus"),
     ],

@@ -27,13 +27,20 @@
 //   lb_gap      gap d of the last solve [m] (0 in contact; -1 before the first solve)
 //   lb_rho2     gorge radius of the last solve [m]: a bridge in contact (d = 0 every step)
 //               reuses lb_fstatic and lb_rho2 without solving again
+//   lb_invmass  1/m* of the pair [1/kg] (LIGGGHTS' effective mass at formation; a wall: 1/m_i),
+//               for the implicit viscous force
+// Viscous term: implicit (kernel viscous_force_implicit, "Time integration" in
+// kernels/liquid_bridge_toroidal.h), F_v = c v_n / (1 + n c dt/m*), n = the larger bridge count
+// of the two particles in the previous force evaluation (at least 1), stable at any time step.
 // Pairs of radii that are uniform per atom type at setup read F_static(d), rho2(d) from
 // per-type-pair tables (kernel BridgeTable, built and self-checked at setup); lb_beta and
 // lb_slope then stay 0.
 // Per particle: fix property/atom liquidBridgeCount (created by `pair_style gran ... cohesion
 // liquid_bridge`) = number of bridges (pair + wall) of the particle in the last force
 // evaluation, for dumps and computes (f_liquidBridgeCount). Walls add to it only when the pair
-// style uses liquid_bridge too (the pair model resets it every step).
+// style uses liquid_bridge too (the pair model resets it every step). Its value of the previous
+// step is kept in fix property/atom liquidBridgeCountLast (sent to ghost atoms every step) for n;
+// without liquid_bridge in the pair style, walls use n = 1.
 #ifndef WETDEM_COHESION_MODEL_LIQUID_BRIDGE_IMPL_H
 #define WETDEM_COHESION_MODEL_LIQUID_BRIDGE_IMPL_H
 
@@ -83,7 +90,7 @@ namespace ContactModels {
 template<>
 class CohesionModel<COHESION_LIQUID_BRIDGE> : public CohesionModelBase
 {
-  enum { H_STATE, H_BETA, H_SLOPE, H_VOLUME, H_DRUPT, H_FSTATIC, H_FVISC, H_STEP, H_GAP, H_RHO2, H_N };
+  enum { H_STATE, H_BETA, H_SLOPE, H_VOLUME, H_DRUPT, H_FSTATIC, H_FVISC, H_STEP, H_GAP, H_RHO2, H_INVM, H_N };
 
   struct TypePair {
     double theta, cos_t, sin_t;
@@ -93,11 +100,12 @@ public:
   CohesionModel(LAMMPS *lmp, IContactHistorySetup *hsetup, class ContactModelBase *cmb)
     : CohesionModelBase(lmp, hsetup, cmb),
       is_wall_(cmb->is_wall()), volume_fixed_(false), ntypes_(0), gamma_(0.0), mu_(0.0),
-      dmin_(0.0), content_(0.0), volume_(0.0), range_factor_(1.0), count_(NULL), off_(false),
-      pass_step_(0), pass_count_all_j_(false), pass_nlocal_(0)
+      dmin_(0.0), content_(0.0), volume_(0.0), range_factor_(1.0), count_(NULL), last_(NULL),
+      counted_passes_(0), off_(false),
+      pass_step_(0), pass_count_all_j_(false), pass_nlocal_(0), pass_dt_(0.0)
   {
     static const char *names[H_N] = {"lb_state", "lb_beta", "lb_slope", "lb_volume", "lb_drupt",
-                                     "lb_fstatic", "lb_fviscous", "lb_step", "lb_gap", "lb_rho2"};
+                                     "lb_fstatic", "lb_fviscous", "lb_step", "lb_gap", "lb_rho2", "lb_invmass"};
     for (int k = 0; k < H_N; ++k) {
       const int o = hsetup->add_history_value(names[k], "0");
       if (k == 0) h0_ = o;
@@ -255,6 +263,17 @@ public:
 
     count_ = static_cast<FixPropertyAtom *>(modify->find_fix_property(
         "liquidBridgeCount", "property/atom", "scalar", 0, 0, caller, false));
+    // the count of the previous force evaluation, sent to ghost atoms: n of the implicit force.
+    // Created here (init, atoms read) so that a restart file restores it: the first step after
+    // read_restart then uses the n it would have used without the restart
+    if (!is_wall_ && !modify->find_fix_property("liquidBridgeCountLast", "property/atom", "scalar", 0, 0,
+                                                caller, false)) {
+      const char *args[9] = {"liquidBridgeCountLast", "all", "property/atom", "liquidBridgeCountLast",
+                             "scalar", "yes", "yes", "no", "0."};
+      modify->add_fix(9, const_cast<char **>(args));
+    }
+    last_ = static_cast<FixPropertyAtom *>(modify->find_fix_property(
+        "liquidBridgeCountLast", "property/atom", "scalar", 0, 0, caller, false));
   }
 
   // Called by the pair style before its loop over neighbour pairs (fix wall/gran does not call
@@ -265,8 +284,19 @@ public:
     pass_step_ = update->ntimestep;
     pass_count_all_j_ = force->newton_pair != 0;
     pass_nlocal_ = atom->nlocal;
+    pass_dt_ = update->dt;
     if (count_ && sidata.computeflag) {
       double *c = count_->vector_atom;
+      if (last_ && !off_) {
+        // the counts of the last evaluation (pairs, reverse-communicated, + walls) become n. The
+        // first pass of a process does not count every bridge after read_restart (LIGGGHTS
+        // attaches the restored pair histories at the first neighbour build): counts are taken
+        // from the second pass on; before, the restored values (or 0: n = 1) stay
+        double *l = last_->vector_atom;
+        if (counted_passes_ >= 2)
+          for (int k = 0; k < pass_nlocal_; ++k) l[k] = c[k];
+        last_->do_forward_comm();
+      }
       const int n = atom->nlocal + atom->nghost;
       for (int k = 0; k < n; ++k) c[k] = 0.0;
     }
@@ -276,6 +306,7 @@ public:
   {
     if (count_ && sidata.computeflag && force->newton_pair)
       count_->do_reverse_comm();
+    if (sidata.computeflag && !off_ && counted_passes_ < 2) ++counted_passes_;
   }
 
   inline void endSurfacesIntersect(SurfacesIntersectData &, ForceData &, ForceData &) {}
@@ -286,7 +317,8 @@ public:
     if (off_) return;
     double *h = &sidata.contact_history[h0_];
     const double radj = sidata.is_wall ? 0.0 : sidata.radj;
-    if (h[H_STATE] != 1.0 || stale(h)) form(h, sidata.radi, radj, sidata.is_wall, sidata.itype, sidata.jtype);
+    if (h[H_STATE] != 1.0 || stale(h))
+      form(h, sidata.radi, radj, sidata.is_wall, sidata.itype, sidata.jtype, sidata.meff);
     apply(sidata, h, sidata.radi, radj, 0.0, sidata.vn, sidata.en[0], sidata.en[1], sidata.en[2],
           i_forces, j_forces);
   }
@@ -328,7 +360,7 @@ private:
     for (int k = 0; k < H_N; ++k) h[k] = 0.0;
   }
 
-  void form(double *h, double radi, double radj, bool wall, int itype, int jtype)
+  void form(double *h, double radi, double radj, bool wall, int itype, int jtype, double meff)
   {
     brk(h);
     double V;
@@ -353,6 +385,7 @@ private:
     h[H_VOLUME] = V;
     h[H_DRUPT] = D;
     h[H_GAP] = -1.0;
+    h[H_INVM] = meff > 0.0 ? 1.0 / meff : 0.0;
   }
 
   template<class Data>
@@ -402,7 +435,12 @@ private:
         h[H_GAP] = d;
       }
     }
-    const double fv = wetdem::liquid_bridge::viscous_force(mu_, dmin_, inv2R, rho2, d, vn);
+    // implicit viscous force: g = n dt / m*, n = larger previous bridge count of i and j
+    const double *last = last_ ? last_->vector_atom : NULL;
+    const double g = wetdem::liquid_bridge::implicit_compliance(
+        last ? last[data.i] : 1.0, last && !wall ? last[data.j] : 0.0, is_wall_ ? update->dt : pass_dt_,
+        h[H_INVM]);
+    const double fv = wetdem::liquid_bridge::viscous_force_implicit(mu_, dmin_, inv2R, rho2, d, vn, g);
     h[H_FVISC] = fv;
     h[H_STEP] = static_cast<double>(step_now());
     if (data.contact_flags) *data.contact_flags |= CONTACT_COHESION_MODEL;
@@ -494,8 +532,9 @@ private:
     }
   }
 
-  // The viscous term is a dashpot c = 6 pi mu R*^2 / d_min at d <= d_min; an explicit step needs
-  // c dt / m* < 2. Report the largest value over the type pairs (and the wall) present.
+  // The viscous term is a dashpot of at most c = 6 pi mu R*^2 / d_min (at d <= d_min). It is
+  // integrated implicitly (stable at any dt); c dt/m* measures how far the force departs from the
+  // explicit Eq. (4) (relative n c dt/m*). Reported for the type pairs (and the wall) present.
   void report_viscous_stability(const char *caller, bool have_atoms)
   {
     if (off_ || mu_ == 0.0 || !have_atoms) return;
@@ -514,10 +553,10 @@ private:
       if (rg[i] > 1e299) continue;
       for (int j = i; j <= ntypes_; ++j) {
         if (rg[j] > 1e299) continue;
-        const double r1 = is_wall_ ? rg[i] : std::min(rg[i], rg[j]);
-        const double k2 = is_wall_ ? 0.0 : 1.0 / std::max(rg[i], rg[j]);
+        const double Rstar = is_wall_ ? rg[i] : rg[i] * rg[j] / (rg[i] + rg[j]);
         const double ms = is_wall_ ? mg[i] : mg[i] * mg[j] / (mg[i] + mg[j]);
-        const double x = wetdem::liquid_bridge::viscous_dashpot_limit(r1, k2, mu_, dmin_) * dt / ms;
+        const double x = wetdem::liquid_bridge::dashpot_number(
+            wetdem::liquid_bridge::lubrication_dashpot(mu_, Rstar, dmin_), dt, ms);
         if (x > worst) { worst = x; wi = i; wj = is_wall_ ? 0 : j; }
         if (is_wall_) break;
       }
@@ -525,16 +564,9 @@ private:
     if (comm->me != 0) return;
     char msg[600];
     snprintf(msg, sizeof msg, "%s viscous term: dashpot c = 6 pi mu R*^2/d_min gives c*dt/m* = %.3g "
-             "(types %d-%d%s); explicit limit 2\n", caller, worst, wi, wj, is_wall_ ? " = wall" : "");
+             "(types %d-%d%s); implicit, stable at any dt\n", caller, worst, wi, wj, is_wall_ ? " = wall" : "");
     if (screen) fputs(msg, screen);
     if (logfile) fputs(msg, logfile);
-    if (worst >= 1.5) {
-      snprintf(msg, sizeof msg, "%s viscous term (fluidViscosity %g Pa s, minSeparationDistance %g m): "
-               "c*dt/m* = %.3g %s the explicit stability limit 2 of the time step %g s; reduce the time step "
-               "or raise minSeparationDistance", caller, mu_, dmin_, worst,
-               worst >= 2.0 ? "EXCEEDS" : "is close to", dt);
-      error->warning(FLERR, msg);
-    }
   }
 
   bool is_wall_;
@@ -549,8 +581,11 @@ private:
   bigint pass_step_;                  // values of the current pair pass (beginPass)
   bool pass_count_all_j_;
   int pass_nlocal_;
+  double pass_dt_;
   std::vector<double> table_inv2R_;   // per table: (r1 + r2) / (2 r1 r2) of its radii [1/m]
   FixPropertyAtom *count_;
+  FixPropertyAtom *last_;             // liquidBridgeCountLast: counts of the previous evaluation
+  int counted_passes_;                // passes counted by this process (0, 1, 2 = 2 or more)
   bool off_;
 };
 

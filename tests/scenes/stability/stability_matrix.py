@@ -28,8 +28,7 @@ HERE = Path(__file__).resolve().parent
 REPO = HERE.parents[2]
 RHO = 2500.0
 SKIN = 0.0005          # neighbor skin of contact.in [m]
-SPRING_FRACTION = 0.2  # fix check/timestep/lsd defaults
-VISCOUS_FRACTION = 0.5
+SPRING_FRACTION = 0.2  # fix check/timestep/lsd default (the bridge's viscous dashpot is implicit: no term)
 # Energy tolerance of an elastic collision at dt <= 0.1 t_crit: the velocity-Verlet map of a
 # linear spring gives |KE_out/KE_in - 1| <= 0.9 % over all phases of contact onset within a
 # step (docs/stability.md, "Why 0.2"); 1.5 % leaves room for the onset phase of this scene.
@@ -135,10 +134,6 @@ def predicted_terms(row: Row) -> list[Term]:
             for name, inertia_factor in (("rolling spring-dashpot", 1.4), ("twisting spring-dashpot", 0.4)):
                 c_rot = 2.0 * zeta * math.sqrt(k_rot * inertia_factor * J)
                 terms.append(Term(name, types, critical_step(k_rot, c_rot, 0.4 * J), SPRING_FRACTION))
-        if row.bridge and row.mu > 0.0:
-            cv = 6.0 * math.pi * row.mu * rstar ** 2 / row.dmin
-            terms.append(Term("liquid-bridge dashpot", types, critical_step(row.kn, cn + cv, meff),
-                              VISCOUS_FRACTION))
     return terms
 
 

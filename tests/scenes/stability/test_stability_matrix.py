@@ -7,9 +7,10 @@ For every row of stability_matrix.rows() (one factor at a time around a base cas
   - at 2x the check stops the run at setup, before any step (so before any NaN), and its
     message names the element predicted here and the largest safe dt predicted here.
 The predictions are the closed forms of docs/stability.md coded again in stability_matrix.py.
-Further, at the hard limit itself (check in warning mode): a sphere resting on a wall under
+Further, at the hard limit itself (check in warning mode): a dry sphere resting on a wall under
 gravity settles at 0.9 t_crit and blows up at 1.1 t_crit, which is what the predicted
-critical step claims.
+critical step claims; a wet one (implicit viscous bridge force) stays at rest at 1.1x and 4x the
+explicit limit of the spring with the bridge dashpot in parallel.
 """
 from __future__ import annotations
 
@@ -86,7 +87,7 @@ def _resting_on_wall(row: Row, multiple: float, tmp_path: Path) -> np.ndarray:
     t_wall = critical_step(row.kn, c, m)
     oc = run_row(row, multiple, tmp_path, check="warn yes", dt=multiple * t_wall,
                  nsteps=3000, grav=True, gap=0.0)
-    if multiple < 1.0:
+    if multiple < 1.0 or row.bridge:
         assert oc.returncode == 0, oc.output[-2000:]
     # above the limit the sphere is thrown out of the box, after which LIGGGHTS stops
     # ("Atom types must start from 1" once no atom is left): energy.txt holds the history
@@ -96,11 +97,10 @@ def _resting_on_wall(row: Row, multiple: float, tmp_path: Path) -> np.ndarray:
 REST = Row("rest", "rest", e=0.5, wall=True, v0=0.0, mus=0.0, mur=0.0)
 HARD_LIMIT_ROWS = [replace(REST, label="dry kn=1", kn=1.0), replace(REST, label="dry kn=1e3"),
                    replace(REST, label="dry kn=1e6", kn=1e6)]
-if bridge_available():
-    # d_min well below the neck's rho2^2/(2 R*) (~0.1 mm here): the paper's viscous term is then
-    # at its lubrication limit 6 pi mu R*^2/d_min, the bound the check uses (docs/stability.md)
-    HARD_LIMIT_ROWS += [replace(REST, label="wet mu=10 dmin=1um", bridge=True, mu=10.0, dmin=1e-6),
-                        replace(REST, label="wet mu=0.1 dmin=1um", bridge=True, mu=0.1, dmin=1e-6)]
+# d_min well below the neck's rho2^2/(2 R*) (~0.1 mm here): the viscous term is then at its
+# lubrication limit 6 pi mu R*^2/d_min
+WET_REST_ROWS = [replace(REST, label="wet mu=10 dmin=1um", bridge=True, mu=10.0, dmin=1e-6),
+                 replace(REST, label="wet mu=0.1 dmin=1um", bridge=True, mu=0.1, dmin=1e-6)]
 
 
 @pytest.mark.parametrize("row", HARD_LIMIT_ROWS, ids=_ids(HARD_LIMIT_ROWS))
@@ -110,17 +110,28 @@ def test_predicted_critical_step_is_where_liggghts_becomes_unstable(row: Row, tm
     e_scale = m * 9.81 * delta_g               # energy scale of the rest state [J]
     below = _resting_on_wall(row, 0.9, tmp_path / "below")
     assert np.all(np.isfinite(below))
-    assert below[-1, 1] < 1e-3 * e_scale       # at rest (a wet one still creeps in: c/k >> run)
-    if row.bridge:                             # held in contact by gravity and the bridge
-        assert np.all(below[1:, 3] > 0.0)
-    else:
-        assert below[-1, 3] == pytest.approx(delta_g, rel=0.02)
+    assert below[-1, 1] < 1e-3 * e_scale
+    assert below[-1, 3] == pytest.approx(delta_g, rel=0.02)
     above = _resting_on_wall(row, 1.1, tmp_path / "above")
     ke = above[:, 1]
-    # grown by orders of magnitude: without bound for a spring; for the bridge dashpot until
-    # the gap opens beyond d_min, where its 1/d law weakens it (a bounded chatter)
     assert (not np.all(np.isfinite(ke))) or (np.max(ke) > 100.0 * np.max(below[:, 1])
                                              and np.max(ke) > 10.0 * e_scale)
+
+
+@pytest.mark.skipif(not bridge_available(), reason="cohesion liquid_bridge not in this tree")
+@pytest.mark.parametrize("row", WET_REST_ROWS, ids=_ids(WET_REST_ROWS))
+def test_wet_rest_on_a_wall_stays_at_rest_beyond_the_explicit_dashpot_limit(row: Row, tmp_path: Path) -> None:
+    # _resting_on_wall's step unit is the explicit critical step of the spring with the bridge
+    # dashpot c = 6 pi mu r^2/d_min in parallel; the implicit viscous force removes that limit:
+    # at 1.1x and 4x it the sphere stays at rest on the wall (held by gravity and the bridge)
+    m = sphere_mass(row.r1)
+    e_scale = m * 9.81 * m * 9.81 / row.kn
+    for multiple in (1.1, 4.0):
+        run = _resting_on_wall(row, multiple, tmp_path / f"x{multiple}")
+        assert np.all(np.isfinite(run)), multiple
+        assert np.max(run[:, 1]) < e_scale, multiple      # the explicit force: > 10 e_scale
+        assert run[-1, 1] < 1e-3 * e_scale, multiple
+        assert np.all(run[1:, 3] > 0.0), multiple      # stays in contact
 
 
 def _spinning_on_wall(multiple: float, tmp_path: Path) -> np.ndarray:

@@ -75,8 +75,12 @@ def test_constant_speed_viscous_force_and_d_min_clamp(run_liggghts):
     step, gap, fs, fv = s[:, 0], s[:, 1], s[:, 2], s[:, 3]
     out = (step > 0) & (step <= n)   # at step 0 (setup) fix move has not set the velocity yet
     back = (step > n) & (step < 2 * n)
+    # the model's implicit force c v_n/(1 + c dt/m*) (one bridge per particle, m* of the pair)
+    m1, m2 = (2500 * 4 / 3 * math.pi * r ** 3 for r in (1e-3, 2e-3))
+    meff = m1 * m2 / (m1 + m2)
     for sel, vn in ((out, v), (back, -v)):
-        ref_s, ref_v = evaluator_forces(1e-3, 2e-3, gap[sel], THETA, VOLUME, GAMMA, mu=mu, vn=vn, dmin=dmin)
+        ref_s, ref_v = evaluator_forces(1e-3, 2e-3, gap[sel], THETA, VOLUME, GAMMA, mu=mu, vn=vn, dmin=dmin,
+                                        dt=dt, meff=meff)
         np.testing.assert_allclose(fv[sel], ref_v, rtol=1e-7)
         np.testing.assert_allclose(fs[sel], ref_s, rtol=1e-7)
     assert np.all(fv[out] > 0.0) and np.all(fv[back] < 0.0)   # opposes the relative motion
@@ -117,16 +121,16 @@ def test_sphere_wall_bridge_pull_off(run_liggghts, tmp_path, wall):
     assert gone.sum() > 10 and np.all(fx[gone] == 0.0) and np.all(nb[gone] == 0.0)
 
 
-def test_setup_reports_the_viscous_dashpot_limit_at_the_seed_values(run_liggghts):
-    """The paper: mu = 0.1 Pa s, d_min = 10 um, dt = 2e-4 s, 2 mm glass beads. Independent value:
-    c = 6 pi mu R*^2/d_min, m* = m/2, c dt/m* = 6 pi 0.1 (0.5e-3)^2/1e-5 * 2e-4 / (2500 pi/6 (2e-3)^3 / 2)."""
+def test_setup_reports_the_dashpot_number_at_the_papers_values_without_a_warning(run_liggghts):
+    """Gao et al. (2011): mu = 0.1 Pa s, d_min = 10 um, dt = 2e-4 s, 2 mm glass beads. Independent
+    value: c = 6 pi mu R*^2/d_min, m* = m/2, c dt/m* = 6 pi 0.1 (0.5e-3)^2/1e-5 * 2e-4 /
+    (2500 pi/6 (2e-3)^3 / 2). The viscous force is implicit: reported, no stability warning."""
     m_star = 2500 * math.pi / 6 * (2e-3) ** 3 / 2
     expected = 6 * math.pi * 0.1 * (0.5e-3) ** 2 / 1e-5 * 2e-4 / m_star
     assert expected == pytest.approx(1.80, abs=0.005)
     run = run_liggghts(SCENE, base_vars(r1=1e-3, r2=1e-3, mu=0.1, dmin=1e-5, dt=2e-4, n_out=0, n_in=0))
-    assert f"c*dt/m* = {expected:.3g}" in run.output
-    assert "viscous term (fluidViscosity 0.1 Pa s, minSeparationDistance 1e-05 m)" in run.output
-    assert "is close to the explicit stability limit 2" in run.output
+    assert f"c*dt/m* = {expected:.3g} (types 1-1); implicit, stable at any dt" in run.output
+    assert not any(l.startswith("WARNING") and "viscous" in l for l in run.output.splitlines())
 
 
 @pytest.mark.parametrize("override, name", [

@@ -302,18 +302,16 @@ def test_unknown_preset_named(tmp_path):
 
 
 def test_timestep_check_runs_before_filling(tmp_path):
-    """The wet run's time-step check uses the rotation's viscosity before anything is inserted:
-    at twice the viscosity the bridge dashpot's report comes before the insertion (and, while
-    the viscous force is explicit, the run stops there)."""
+    """The wet run's time-step check runs before anything is inserted; at twice the viscosity it
+    does not stop the run: the bridge's viscous force is implicit and has no check term (the
+    model reports its c dt/m*)."""
     rc, text = _run(_cmd("drum_wet", tmp_path / "r", "-var", "viscosity", "0.2",
                          "-var", "revolutions", "0"), tmp_path)
-    dashpot = text.find("liquid-bridge dashpot")
-    assert dashpot >= 0
+    assert rc == 0, text[-2000:]
+    check = text.find("check/timestep/lsd: dt =")
     inserted = text.find("drum: inserted")
-    if rc != 0:
-        assert "ERROR" in text[dashpot - 400:dashpot + 400] and inserted < 0
-    else:
-        assert dashpot < inserted
+    assert 0 <= check < inserted
+    assert "liquid-bridge dashpot" not in text
 
 
 # ------------------------------------------------------------------ job chain (local loop)

@@ -32,11 +32,12 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 from ensemblekit import plots, report  # noqa: E402
 from ensemblekit.config import DEFAULT_CONFIG, REPO, ConfigError, Study, load_study  # noqa: E402
 from ensemblekit.member import command, read_result, sha256, summary  # noqa: E402
-from ensemblekit.runner import (
+from ensemblekit.runner import (  # noqa: E402
     Log,
     Paths,
     StudyError,
     acquire_lock,
+    eta,
     resolve_frozen,  # noqa: E402
     run_study,
 )
@@ -148,7 +149,9 @@ def cmd_status(a) -> int:
             continue
         n_done += 1
         print(f"{m.name:24s} {summary(r)}")
-    print(f"{n_done}/{len(study.members(a.case))} finished")
+    print(
+        f"{n_done}/{len(study.members(a.case))} finished, ETA {eta(study.members(a.case), paths)}"
+    )
     return 0
 
 

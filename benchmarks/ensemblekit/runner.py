@@ -300,17 +300,35 @@ def run_study(
         res = run_member(m, study, frozen, paths, nice, log, tick_s)
         ran += 1
         rate = ran / ((time.monotonic() - t0) / 3600.0)
-        left = len(pending) - ran
-        eta = f"{left / rate:.1f} h" if left else "0"
         log(f"{m.name}: {summary(res)}")
         log(
-            f"progress: {done0 + ran}/{len(members)} members finished, {rate:.2f} members/h, ETA {eta}"
+            f"progress: {done0 + ran}/{len(members)} members finished, {rate:.2f} members/h "
+            f"this session, ETA {eta(members, paths)}"
         )
         try:
             after_member()
         except Exception as e:  # noqa: BLE001 - a report failure must not stop the study
             log(f"WARNING: aggregates not rewritten after {m.name}: {type(e).__name__}: {e}")
     return ran
+
+
+def cost_weight(m: Member) -> float:
+    """Relative cost of a member: steps ~ 1/dt, dt = f t_crit, t_crit ~ 1/sqrt(k_n)."""
+    return math.sqrt(m.setting.kn_factor) / m.setting.fraction
+
+
+def eta(members: list[Member], paths: Paths) -> str:
+    """Remaining wall time: the finished members' wall time per unit of cost_weight, times the
+    cost_weight of the unfinished ones."""
+    done = [(m, read_result(paths.resdir(m))) for m in members]
+    fin = [(m, r) for m, r in done if r and r["status"] == "complete"]
+    left = sum(cost_weight(m) for m, r in done if r is None)
+    if not left:
+        return "0 (all finished)"
+    if not fin:
+        return "unknown"
+    per = sum(r["wall_s"] for _, r in fin) / sum(cost_weight(m) for m, _ in fin)
+    return f"{left * per / 3600.0:.1f} h at the finished members' wall time per step"
 
 
 def _check_same_build(m: Member, frozen: Frozen, members: list[Member], paths: Paths) -> None:

@@ -258,9 +258,10 @@ def caption(sums: list[SettingSummary], study: Study) -> str:
     done = sorted(r["finished_utc"] for s in sums for r in s.members)
     commits = sorted({r["commit"] for s in sums for r in s.members})
     case = sums[0].case
+    n = sum(len(s.members) for s in sums)
     return (
-        f"*{sum(len(s.members) for s in sums)} members finished {done[0][:16]}Z to {done[-1][:16]}Z on "
-        f"{_cpu_model()} ({os.cpu_count()} cores, shared; CPU time = user + sys of one LIGGGHTS process), "
+        f"*{n} member{'s' if n != 1 else ''} finished {done[0][:16]}Z to {done[-1][:16]}Z on "
+        f"{_cpu_model()} ({os.cpu_count()} cores; CPU time = user + sys of one LIGGGHTS process), "
         f"cases and binary of commit {', '.join(commits)}; "
         f"`benchmarks/ensemble.py run {study.name} --case {case}`.*"
     )

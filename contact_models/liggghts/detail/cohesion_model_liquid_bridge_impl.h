@@ -250,13 +250,6 @@ public:
       if (screen) fputs(msg, screen);
       if (logfile) fputs(msg, logfile);
     }
-    if (is_wall_ && !off_ && have_atoms && neighbor->skin < need * rmax && comm->me == 0) {
-      snprintf(msg, sizeof msg, "%s: primitive walls keep a particle in their neighbour list only up to "
-               "the skin (%g m) from the wall, less than the largest wall rupture distance %g m: such "
-               "bridges break at the skin instead (mesh walls are not affected)", caller, neighbor->skin,
-               need * rmax);
-      error->warning(FLERR, msg);
-    }
 
     report_viscous_stability(caller, have_atoms);
     build_tables(caller, have_atoms);

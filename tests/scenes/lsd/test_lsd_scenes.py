@@ -110,18 +110,34 @@ def test_moving_mesh_velocity_enters_the_contact(tmp_path):
     assert vx[-1] == pytest.approx(2 * U / 7, rel=0.01)
 
 
-def test_rotating_mesh_velocity_enters_the_contact(tmp_path):
-    # a sphere at rest at x0 on a plane mesh turning about +z at W: the wall under it moves at
-    # W x0 along +y, so sliding friction accelerates it along +y at mu g and spins it up about
-    # +x at (5/2) mu g / R (torque (-R z) x (F y) = R F x; speed << W x0, displacement << x0)
+@pytest.mark.parametrize("wall", [2, 3], ids=["mesh", "primitive_ang_vel"])
+def test_rotating_wall_velocity_enters_the_contact(tmp_path, wall):
+    # a sphere at rest at x0 on a plane (mesh turned by move/mesh, or primitive with ang_vel)
+    # turning about +z at W: the wall under it moves at W x0 along +y, so sliding friction
+    # accelerates it along +y at mu g and spins it up about +x at (5/2) mu g / R (torque
+    # (-R z) x (F y) = R F x; speed << W x0, displacement << x0)
     mu, W, x0 = 0.3, 10.0, 0.02
     t_roll = 2 * W * x0 / (7 * mu * G)
-    t, x, z, vx, vz, wy, wz, vy, wx = _plane_all(tmp_path, wall=2, spin=2 * math.pi / W, x0=x0,
+    t, x, z, vx, vz, wy, wz, vy, wx = _plane_all(tmp_path, wall=wall, spin=2 * math.pi / W, x0=x0,
                                                  mus=mu, t_end=0.3 * t_roll).T
     sel = t > 0.05 * t_roll
     assert np.polyfit(t[sel], vy[sel], 1)[0] == pytest.approx(mu * G, rel=0.01)
     assert np.polyfit(t[sel], wx[sel], 1)[0] == pytest.approx(2.5 * mu * G / (D / 2), rel=0.01)
     assert np.max(np.abs(vx[sel])) < 0.01 * np.max(vy[sel])
+
+
+def test_turning_primitive_cylinder_moves_at_its_surface_speed_at_the_contact(tmp_path):
+    # a sphere at rest on the bottom of a cylinder of radius Rc turning about its axis at W
+    # (ang_vel): the surface under it moves at U = W Rc along +y (at the contact point, not
+    # W (Rc - r) at the sphere's centre), so the sphere slides, then rolls at 2U/7 from
+    # t = 2U/(7 mu g) on (the belt problem; it moves a few um, so the bottom stays flat)
+    mu, rc, U = 0.3, 0.02, 0.01
+    W = U / rc
+    t_roll = 2 * U / (7 * mu * G)
+    t, x, z, vx, vz, wy, wz, vy, wx = _plane_all(tmp_path, wall=4, rcyl=rc, spin=2 * math.pi / W,
+                                                 mus=mu, t_end=3 * t_roll).T
+    assert vy[-1] == pytest.approx(2 * U / 7, rel=0.01)
+    assert np.max(np.abs(vx)) < 1e-3 * U
 
 
 def test_rolling_resistance_decelerates_at_5_7_mur_g_and_stops(tmp_path):

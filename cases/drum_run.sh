@@ -9,6 +9,10 @@
 #       The NAME VALUE pairs are the run's identity (written to / compared with run.params).
 #   drum_run.sh require OUT FILE MESSAGE...
 #       OUT gets a refusal printing MESSAGE unless FILE exists (then OUT is empty).
+#   drum_run.sh walls OUT WALLS MODEL WET
+#       OUT gets "variable walls_mesh equal 0|1" for WALLS = primitive|mesh, or a refusal for an
+#       unknown WALLS and for primitive walls under stock wet models (easo/capillary/viscous
+#       segfaults on a primitive wall in LIGGGHTS 3.8.0).
 #   drum_run.sh mark RUNDIR STEP REVS FILE
 #       append a checkpoint line to RUNDIR/checkpoints.txt once FILE (a complete restart) exists:
 #         checkpoint step STEP revolutions REVS file NAME bytes SIZE
@@ -131,6 +135,16 @@ case "$cmd" in
   require)
     out="$1" file="$2"; shift 2
     if [ -f "$file" ]; then put "$out" < /dev/null; else refuse "$out" "$*"; fi ;;
+  walls)
+    out="$1" walls="$2" model="$3" wet="$4"
+    case "$walls" in
+      mesh) printf 'variable walls_mesh equal 1\n' | put "$out" ;;
+      primitive)
+        [ "$model" = stock ] && [ "$wet" = 1 ] &&
+          refuse "$out" "walls = primitive with model stock, wet: stock easo/capillary/viscous crashes on primitive walls in LIGGGHTS 3.8.0; use -var walls mesh"
+        printf 'variable walls_mesh equal 0\n' | put "$out" ;;
+      *) refuse "$out" "walls = $walls is unknown: allowed primitive (exact cylinder and end plates), mesh (the drum STL)" ;;
+    esac ;;
   mark)
     rundir="$1" step="$2" revs="$3" file="$4"
     [ -f "$file" ] || { echo "drum_run.sh: $file missing, no checkpoint line" >&2; exit 1; }

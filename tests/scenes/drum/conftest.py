@@ -1,7 +1,8 @@
 """Runs of the drum cases on the `test` preset, shared by the tests of this folder.
 
 Each case (dry, wet) runs once per test session under `mpirun -np 2` in a temporary directory
-(never in the repository).  Binary: $LIGGGHTS_BIN (default build/liggghts); contact models:
+(never in the repository); the dry run has the drum STL as walls (turned by move/mesh), the wet
+run the primitive walls (the cases' default), so both wall kinds are covered.  Binary: $LIGGGHTS_BIN (default build/liggghts); contact models:
 $DRUM_TEST_MODEL (default lsd, the pack's models; `stock` = Debian's stock models).
 """
 from __future__ import annotations
@@ -35,7 +36,8 @@ _RUNS: dict[str, DrumRun] = {}
 def _get(case: str, factory: pytest.TempPathFactory) -> DrumRun:
     if case not in _RUNS:
         work = factory.mktemp(case)
-        rundir, out = do.run_case(case, PRESET, work, NP_RANKS, _model())
+        walls = do.walls_of(case, _model())
+        rundir, out = do.run_case(case, PRESET, work, NP_RANKS, _model(), walls)
         _RUNS[case] = DrumRun(case, rundir, out)
     return _RUNS[case]
 

@@ -187,8 +187,17 @@ def mesh_angle(ref: np.ndarray, cur: np.ndarray) -> float:
     return float(np.mean(d))
 
 
+# the session's test runs (conftest.py): the dry run has the drum STL as walls, the wet run the
+# primitive walls (the cases' default), so both wall kinds are covered; stock wet needs the mesh
+WALLS = {"drum_dry": "mesh", "drum_wet": "primitive"}
+
+
+def walls_of(case: str, model: str) -> str:
+    return "mesh" if model == "stock" else WALLS[case]
+
+
 def run_case(case: str, preset: str, workdir: Path, np_ranks: int, model: str,
-             timeout: float = 900.0) -> tuple[Path, str]:
+             walls: str = "primitive", timeout: float = 900.0) -> tuple[Path, str]:
     """Run cases/<case>.in in `workdir` (not in the repo); return (run folder, screen output)."""
     binary = liggghts_binary()
     if not binary.exists():
@@ -197,7 +206,7 @@ def run_case(case: str, preset: str, workdir: Path, np_ranks: int, model: str,
     rundir = workdir / f"{case}_{preset}"
     cmd = [str(binary), "-in", str(CASES / f"{case}.in"), "-var", "preset", preset,
            "-var", "casedir", str(CASES), "-var", "meshdir", str(MESHES),
-           "-var", "model", model, "-var", "rundir", str(rundir)]
+           "-var", "model", model, "-var", "walls", walls, "-var", "rundir", str(rundir)]
     if np_ranks > 1:
         mpirun = shutil.which("mpirun")
         if mpirun is None:

@@ -201,7 +201,8 @@ def test_two_ranks_resume_matches(drum_run, tmp_path):
            str(do.liggghts_binary()), "-in", str(do.CASES / f"{drum_run.case}.in"),
            "-var", "preset", "test", "-var", "rundir", str(rundir), "-var", "resume", "1",
            "-var", "casedir", str(do.CASES), "-var", "meshdir", str(do.MESHES),
-           "-var", "model", os.environ.get("DRUM_TEST_MODEL", "lsd")]
+           "-var", "model", os.environ.get("DRUM_TEST_MODEL", "lsd"),
+           "-var", "walls", do.walls_of(drum_run.case, os.environ.get("DRUM_TEST_MODEL", "lsd"))]
     _ok(cmd, tmp_path)
     parts = do.frames(src, "particles")
     assert [p.name for p in parts] == [p.name for p in do.frames(rundir, "particles")]
@@ -286,8 +287,22 @@ def test_negative_diameter_named(tmp_path):
 
 
 def test_missing_mesh_says_how_to_make_it(tmp_path):
-    msg = _refused(_cmd("drum_dry", tmp_path / "r", "-var", "D", "0.05"), tmp_path, tmp_path / "r")
+    msg = _refused(_cmd("drum_dry", tmp_path / "r", "-var", "D", "0.05", "-var", "walls", "mesh"),
+                   tmp_path, tmp_path / "r")
     assert "drum_D50_L15.stl" in msg and "make_drum_mesh.py --diameter 0.05" in msg
+    assert not (tmp_path / "r").exists()
+
+
+def test_unknown_walls_named(tmp_path):
+    msg = _refused(_cmd("drum_dry", tmp_path / "r", "-var", "walls", "stl"), tmp_path, tmp_path / "r")
+    assert "walls = stl is unknown" in msg and "primitive" in msg and "mesh" in msg
+    assert not (tmp_path / "r").exists()
+
+
+def test_stock_wet_on_primitive_walls_refused_with_the_way_out(tmp_path):
+    # stock easo/capillary/viscous crashes on primitive walls in LIGGGHTS 3.8.0
+    msg = _refused(_cmd("drum_wet", tmp_path / "r", "-var", "model", "stock"), tmp_path, tmp_path / "r")
+    assert "walls = primitive with model stock, wet" in msg and "-var walls mesh" in msg
     assert not (tmp_path / "r").exists()
 
 

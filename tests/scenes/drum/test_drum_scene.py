@@ -76,7 +76,10 @@ def test_fill_fraction(drum_run):
     assert fill == pytest.approx(FILL, abs=0.02)
 
 
-def test_drum_turns_at_froude_rate(drum_run):
+def test_drum_turns_at_froude_rate(dry_run):
+    # the dry run has mesh walls (conftest.WALLS); the primitive walls' surface velocity is
+    # tested on single spheres (tests/scenes/lsd: turning plane and cylinder)
+    drum_run = dry_run
     dt = do.log_timestep(drum_run.rundir / "log.liggghts")
     meshes = do.frames(drum_run.rundir, "mesh")
     assert len(meshes) >= 3
@@ -165,8 +168,8 @@ _BALANCE = re.compile(r"balance/slab: (\d+) slabs along x, first cut at (\S+) m,
 
 def test_slab_balance_cuts_at_the_work_median(drum_run):
     """fix balance/slab (cases/drum_common.in) on the 2 ranks of the test runs: the work on the
-    two sides of its last reported cut, recomputed here from the t = 0 particle and mesh dumps
-    (1 per particle, 0.35 per mesh facet at its centre: the fix's default costs), is within its
+    two sides of its last reported cut, recomputed here from the t = 0 particle and (mesh walls)
+    mesh dumps (1 per particle, 0.35 per mesh facet at its centre: the fix's default costs), is within its
     threshold, where two equal slabs are far off at the segregated start; and the particles per
     rank at the end of the run are even."""
     lines = _BALANCE.findall(drum_run.output)
@@ -176,9 +179,10 @@ def test_slab_balance_cuts_at_the_work_median(drum_run):
     assert float(after) <= 1.05 + 1e-9       # balance_thresh of the cases
     first = _particle_frames(drum_run)[0]
     assert first.step == 0
-    _, tri = do.read_mesh_vtk(do.frames(drum_run.rundir, "mesh")[0])
-    x = np.concatenate([first.col("x"), tri[:, :, 0].mean(axis=1)])
-    w = np.concatenate([np.ones(len(first.col("x"))), np.full(len(tri), 0.35)])
+    meshes = do.frames(drum_run.rundir, "mesh")   # mesh walls only (primitive walls: none)
+    xm = do.read_mesh_vtk(meshes[0])[1][:, :, 0].mean(axis=1) if meshes else np.zeros(0)
+    x = np.concatenate([first.col("x"), xm])
+    w = np.concatenate([np.ones(len(first.col("x"))), np.full(len(xm), 0.35)])
     left, right = w[x < float(cut)].sum(), w[x >= float(cut)].sum()
     # the fix's claim, recomputed: the work on the two sides of its cut (1 % for the binning)
     assert max(left, right) / (0.5 * (left + right)) <= 1.05 + 0.01

@@ -14,10 +14,13 @@ valgrind --tool=callgrind (noise-free). Groups:
   mpiwork   the same 1 -> 2 rank runs under callgrind: instructions of each rank outside the
             MPI library ("work") give the speedup on dedicated cores, free of the machine's load
   tune      neighbour skin, neighbour style bin/multi, bin size, atom sorting (demo drum, lsd)
-  full      a slice of the paper's full drum (104,453 beads) on 1 and 2 ranks, extrapolated to
-            1.8e6 steps (the paper) and to the cases' time step
-  scaling   paper estimate for 2..128 ranks from the full-drum state (geometric load imbalance
-            of equal slabs, ghost layers; LIGGGHTS-PUBLIC cannot balance) and the 1-rank slice
+  full      the paper's full drum (104,453 beads) from the case's own settled state
+            (--full-from): time per step and per bead-step on 1 and 2 ranks, pack vs stock,
+            dry and wet, primitive vs mesh walls; the case's fill + settle time
+  fullcg    instructions by function (pair loop, walls, neighbour lists, move/mesh, ...) over
+            a few steps of the full drum (callgrind)
+  scaling   paper estimate for 2..128 ranks from the full-drum state (load imbalance of equal
+            and of balanced slabs and x-z grids, ghost layers) and the 1-rank time per step
 
 Running a subset (--groups) keeps the other groups' rows of an existing results.json.
 
@@ -42,11 +45,11 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-from benchkit import callgrind, report, scaling, states                      # noqa: E402
+from benchkit import callgrind, fulldrum, report, scaling, states            # noqa: E402
 from benchkit.liggghts import REPO, SCENES, liggghts_binary           # noqa: E402
 from benchkit.measure import Variant, as_dict, interleave, ratio     # noqa: E402
 
-GROUPS = ("models", "callgrind", "mpi", "mpiwork", "tune", "full", "scaling")
+GROUPS = ("models", "callgrind", "mpi", "mpiwork", "tune", "full", "fullcg", "scaling")
 SEED_STEPS = 1.8e6
 SEED_DT = 2.0e-4
 SEED_T = SEED_STEPS * SEED_DT          # 360 s simulated
@@ -68,9 +71,10 @@ class Config:
     mpi_reps: int = 5
     tune_steps: int = 5000
     tune_reps: int = 3
-    full_relax: int = 2000
-    full_steps: int = 300
+    full_steps: int = 200
     full_reps: int = 2
+    full_cg_steps: int = 20
+    full_from: Path | None = None      # a settled full case run folder (--full-from)
 
 
 QUICK = Config(bed_n_large=40, bed_t_settle=0.05, bed_steps=100, bed_reps=2, demo=False, reps=2,
@@ -287,44 +291,29 @@ def group_tune(cfg: Config, cache: Path, work: Path, rows: list, raw: dict) -> N
 
 
 def group_full(cfg: Config, cache: Path, work: Path, rows: list, raw: dict) -> None:
-    state = states.full_state(cache, cfg.full_relax)
-    mesh = states.drum_mesh(cache, 0.5)
-    b = {"state": state, "D": 0.5, "meshfile": mesh, "model": "lsd", "wet": 0,
-         "nsteps": cfg.full_steps, "pgrid": "* 1 1"}
-    variants = [Variant("np1", SCENES / "drum_run.in", {**b, "pgrid": "1 1 1"}, 1),
-                Variant("np2", SCENES / "drum_run.in", b, 2)]
-    series = interleave(variants, cfg.full_reps, work / "full", desc="full drum")
-    raw["full"] = as_dict(series)
-    dt_case = _case_dt()
-    for name, s in series.items():
-        if not s.ok:
-            rows.append(report.row("full", "full drum", name, None, "s/step", f"failed: {s.error}"))
-            continue
-        per_step = min(s.loop) / s.steps
-        rows.append(report.row("full", "full drum", f"{name} time per step", per_step, "s/step",
-                               f"{s.atoms} beads, {s.steps} steps, {s.neigh_builds} neighbour builds, "
-                               f"atoms max/ave {s.imbalance:.2f}"))
-        rows.append(report.row("full", "full drum", f"{name} 1.8e6 steps (paper's dt 2e-4 s)",
-                               per_step * SEED_STEPS / 3600.0, "h", "time per step as measured"))
-        rows.append(report.row("full", "full drum", f"{name} 360 s at the cases' dt",
-                               per_step * SEED_T / dt_case / 3600.0, "h",
-                               f"dt = {dt_case:.4g} s -> {SEED_T / dt_case:.3g} steps"))
-    raw["full/dt_case"] = dt_case
+    fulldrum.group(cfg, cache, work, rows, raw, cfg.full_from)
+
+
+def group_fullcg(cfg: Config, cache: Path, work: Path, rows: list, raw: dict) -> None:
+    fulldrum.breakdown(cfg, cache, work, rows, raw, cfg.full_from)
 
 
 def group_scaling(cfg: Config, cache: Path, work: Path, rows: list, raw: dict) -> None:
     """Paper estimate for more ranks, from the full-drum state and the measured 1-rank slice
     (of this invocation or of the previous results.json in the same folder)."""
-    state = states.full_state(cache, cfg.full_relax)
+    if fulldrum.skipped("scaling", cfg.full_from, rows):
+        return
+    state = fulldrum.case_state(cache, cfg.full_from)
     full = raw.get("full") or {}
-    s1 = full.get("np1") if isinstance(full, dict) else None
+    s1 = full.get("lsd_dry_np1") if isinstance(full, dict) else None
     t1 = s1["loop_min"] / s1["steps"] if s1 and s1.get("loop_min") else None
     _paper_scaling(state, t1, _case_dt(), rows, raw)
 
 
 # grids for the paper estimate: slabs along x, and x-z grids (never cut along the axis y)
 PAPER_GRIDS = [(2, 1, 1), (4, 1, 1), (8, 1, 1), (16, 1, 1), (32, 1, 1), (64, 1, 1),
-               (2, 1, 2), (4, 1, 2), (8, 1, 2), (8, 1, 4), (16, 1, 4), (16, 1, 8)]
+               (2, 1, 2), (4, 1, 2), (8, 1, 2), (8, 1, 4), (16, 1, 4), (32, 1, 2), (8, 1, 8),
+               (16, 1, 8)]
 C_GHOST = 0.3     # cost of a ghost particle per step / cost of a local one (assumption, README)
 
 
@@ -348,8 +337,8 @@ def _paper_scaling(state: Path, t1: float | None, dt_case: float, rows: list, ra
 
 
 def _case_dt(kn: float = 1000.0, e: float = 0.95, d: float = 0.002, rho: float = 2500.0,
-             steps_per_tc: float = 20.0) -> float:
-    """The cases' time step (cases/drum_common.in): small-small contact time / 20."""
+             steps_per_tc: float = 16.0) -> float:
+    """The cases' time step (cases/drum_common.in): small-small contact time / 16."""
     import math
     m = rho * math.pi / 6.0 * d ** 3
     mstar = 0.5 * m
@@ -382,6 +371,9 @@ def main(argv: list[str] | None = None) -> int:
                     help=f"comma-separated subset of {','.join(GROUPS)} "
                          "(default: all; --quick: models,mpi)")
     ap.add_argument("--reps", type=int, default=None, help="interleaved repetitions (models group)")
+    ap.add_argument("--full-from", type=Path, default=None, metavar="RUN_FOLDER",
+                    help="settled full-drum case run (its particles_0.dump) for the full, fullcg and "
+                         "scaling groups: " + fulldrum.CASE_COMMAND)
     ap.add_argument("--markdown", action="store_true",
                     help="only print the tables of <out>/results.json as Markdown (no runs)")
     args = ap.parse_args(argv)
@@ -393,6 +385,8 @@ def main(argv: list[str] | None = None) -> int:
     cfg = QUICK if args.quick else Config()
     if args.reps:
         cfg = replace(cfg, reps=args.reps, bed_reps=args.reps)
+    if args.full_from:
+        cfg = replace(cfg, full_from=args.full_from.resolve())
     groups = (args.groups.split(",") if args.groups else
               (["models", "mpi"] if args.quick else list(GROUPS)))
     bad = [g for g in groups if g not in GROUPS]
@@ -420,7 +414,8 @@ def main(argv: list[str] | None = None) -> int:
                               "command": " ".join([Path(sys.argv[0]).name] + (argv if argv is not None else sys.argv[1:]))}
     runners = {"models": group_models, "callgrind": group_callgrind, "mpi": group_mpi,
                "mpiwork": group_mpiwork,
-               "tune": group_tune, "full": group_full, "scaling": group_scaling}
+               "tune": group_tune, "full": group_full, "fullcg": group_fullcg,
+               "scaling": group_scaling}
     previous = out / "results.json"
     if args.groups and previous.exists():            # a subset: keep the other groups' results
         old = json.loads(previous.read_text())

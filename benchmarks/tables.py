@@ -129,6 +129,12 @@ def ensemble_markdown(study: str, case: str) -> str:
     return path.read_text().strip() if path.exists() else "(no finished member yet)"
 
 
+def _nonzero(rows: list[Row]) -> list[Row]:
+    """Rows of the quantities that are non-zero in at least one scene."""
+    keep = {str(r["quantity"]) for r in rows if r["value"]}
+    return [r for r in rows if str(r["quantity"]) in keep]
+
+
 def _scene_short(s: str) -> str:
     return s.replace("full drum, ", "").replace(" (paper)", "")
 
@@ -143,6 +149,7 @@ TABLES: dict[str, Callable[[], str]] = {
     "bench-mpi": bench_table("mpi", lambda rs: pivot(rs, "speedup", first="1 → 2 ranks (paired median)")),
     "bench-mpiwork": bench_table("mpiwork", lambda rs: pivot(rs, ".", first="per-rank work (instructions)")),
     "bench-full": bench_table("full", listing),
+    "bench-fullcg": bench_table("fullcg", lambda rs: pivot(_nonzero(rs), ".", first="inclusive share")),
     "bench-scaling": bench_table("scaling", lambda rs: pivot(rs, ".", _scaling_cell, "ranks, grid", _scene_short)),
     "bench-duration": lambda: duration(json.loads(RESULTS.read_text())),
     "ladder-dry": lambda: ladder_markdown(FIGURES / "accuracy_ladder.csv"),

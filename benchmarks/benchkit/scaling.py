@@ -56,8 +56,8 @@ def estimate(x: np.ndarray, r: np.ndarray, box: np.ndarray, grids: list[tuple[in
              mixed: bool = False, balanced: bool = False) -> list[GridEstimate]:
     """mixed=True: the cost field of a mixed bed, approximated by averaging the segregated state
     with its mirror image x -> -x (each particle counted twice with half weight).
-    balanced=True: slab grids (P 1 1) cut at the quantiles of the particle count along x, as
-    fix balance/slab does (other grids are skipped)."""
+    balanced=True: every cut axis of a P x 1 x Q grid cut at the quantiles of the particle count
+    along it (its marginal), as fix balance/slab does for slabs (grids cut along y are skipped)."""
     from scipy.spatial import cKDTree        # scipy: in the venv's test extras (postprocess[test])
     rmax = float(r.max())
     tree = cKDTree(x)
@@ -79,12 +79,10 @@ def estimate(x: np.ndarray, r: np.ndarray, box: np.ndarray, grids: list[tuple[in
     for g in grids:
         edges = [np.linspace(box[k, 0], box[k, 1], g[k] + 1) for k in range(3)]
         if balanced:
-            if g[1] != 1 or g[2] != 1:
+            if g[1] != 1:
                 continue
-            order = np.argsort(x[:, 0])
-            c = np.cumsum(weight[order])
-            q = [x[order[np.searchsorted(c, c[-1] * k / g[0])], 0] for k in range(1, g[0])]
-            edges[0] = np.array([box[0, 0], *q, box[0, 1]])
+            for k in (0, 2):
+                edges[k] = quantile_edges(x[:, k], weight, g[k], box[k])
         idx = [np.clip(np.searchsorted(edges[k], x[:, k], side="right") - 1, 0, g[k] - 1) for k in range(3)]
         rank = (idx[0] * g[1] + idx[1]) * g[2] + idx[2]
         P = g[0] * g[1] * g[2]
@@ -103,6 +101,17 @@ def estimate(x: np.ndarray, r: np.ndarray, box: np.ndarray, grids: list[tuple[in
         eff = 1.0 / imb / (1.0 + c_ghost * gm / max(lm, 1))
         out.append(GridEstimate(g, P, imb, gm, lm, eff))
     return out
+
+
+def quantile_edges(coord: np.ndarray, w: np.ndarray, n: int, lim: np.ndarray) -> np.ndarray:
+    """n + 1 cut positions along one axis with equal weight between neighbouring cuts (the
+    rule of fix balance/slab, applied to each cut axis of a tensor grid)."""
+    if n == 1:
+        return np.array([lim[0], lim[1]])
+    order = np.argsort(coord)
+    c = np.cumsum(w[order])
+    q = [coord[order[np.searchsorted(c, c[-1] * k / n)]] for k in range(1, n)]
+    return np.array([lim[0], *q, lim[1]])
 
 
 def work_median_x(x: np.ndarray, r: np.ndarray, skin: float = 0.0005) -> float:

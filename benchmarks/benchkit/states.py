@@ -5,11 +5,7 @@
 * demo  the demo drum of the cases, filled and settled by the real case
         (cases/drum_dry.in -var preset demo -var revolutions 0), whose particle dump at the start
         of rotation is turned into a data file.
-* full  the paper's full drum (0.5 m x 15 mm, 92,847 small + 11,606 large, small left, large
-        right as in the paper's Fig. 3): the case's own insertion + settling would take ~1 h of
-        this machine, so the beads are placed on close-packed hexagonal layers (x-z planes, stacked along the axis)
-        filling each half of the drum from the bottom (packing ~0.59 for both sizes) and relaxed under gravity
-        with the case's models (benchmarks/scenes/drum_run.in relax N).
+* full  the paper's full drum from a settled case run: benchkit/fulldrum.py.
 """
 from __future__ import annotations
 
@@ -117,62 +113,3 @@ def write_data_from_dump(dump: Path, state: Path) -> None:
     write_data(state, box, data[:, c["id"]].astype(int), data[:, c["type"]].astype(int),
                data[:, c["radius"]], data[:, [c["x"], c["y"], c["z"]]],
                data[:, [c["vx"], c["vy"], c["vz"]]])
-
-
-def hex_fill(diameter: float, n: int, R: float, L: float, side: int, spacing: float,
-             rng: np.random.Generator) -> np.ndarray:
-    """n sphere centres filling the half drum x*side > 0 from the bottom: close-packed
-    hexagonal layers in the x-z plane (nearest distance spacing*diameter), ABC-stacked along
-    the drum axis y, as many layers as fit between the end plates."""
-    r = 0.5 * diameter
-    a = spacing * diameter
-    h = a * math.sqrt(3.0) / 2.0                 # row spacing inside a layer
-    dy = a * math.sqrt(2.0 / 3.0)                # layer spacing
-    margin = 1.0e-4
-    width = L - 2.0 * (r + margin)
-    nlay = int(math.floor(width / dy)) + 1
-    y0 = -0.5 * (nlay - 1) * dy
-    ni = int(math.ceil(R / a)) + 2
-    nj = int(math.ceil(R / h)) + 2
-    ii, jj = np.meshgrid(np.arange(-ni, ni + 1), np.arange(-nj, nj + 1), indexing="ij")
-    layers = []
-    for k in range(nlay):
-        sx, sz = (k % 3) * 0.5 * a, (k % 3) * h / 3.0
-        x = ii * a + (jj % 2) * 0.5 * a + sx
-        z = jj * h + sz
-        layers.append(np.column_stack([x.ravel(), np.full(x.size, y0 + k * dy), z.ravel()]))
-    pts = np.vstack(layers)
-    keep = (side * pts[:, 0] >= r + margin) & (np.hypot(pts[:, 0], pts[:, 2]) <= R - r - margin)
-    pts = pts[keep]
-    pts = pts[np.lexsort((pts[:, 1], side * pts[:, 0], pts[:, 2]))]
-    if len(pts) < n:
-        raise ValueError(f"lattice holds only {len(pts)} of {n} beads of d = {diameter} m")
-    pts = pts[:n]
-    return pts + 0.01 * (a - diameter) * rng.standard_normal(pts.shape)
-
-
-def full_state(cache: Path, relax_steps: int = 2000, n_small: int = SEED_N_SMALL,
-               n_large: int = SEED_N_LARGE, diameter: float = 0.5, spacing: float = 1.01) -> Path:
-    state = cache / f"drum_full_S{n_small}_L{n_large}_r{relax_steps}.data"
-    if state.exists():
-        return state
-    R = 0.5 * diameter
-    rng = np.random.default_rng(20111)
-    xs = hex_fill(0.002, n_small, R, DRUM_THICKNESS, -1, spacing, rng)
-    xl = hex_fill(0.004, n_large, R, DRUM_THICKNESS, +1, spacing, rng)
-    x = np.vstack([xs, xl])
-    n = len(x)
-    types = np.r_[np.ones(n_small, int), np.full(n_large, 2)]
-    radius = np.r_[np.full(n_small, 0.001), np.full(n_large, 0.002)]
-    bx, by = 1.02 * R, 0.5 * DRUM_THICKNESS + 0.001
-    box = np.array([[-bx, bx], [-by, by], [-bx, bx]])
-    lattice = cache / f"{state.stem}_lattice.data"
-    write_data(lattice, box, np.arange(1, n + 1), types, radius, x, np.zeros((n, 3)))
-    tmp = state.with_suffix(".tmp")
-    mesh = drum_mesh(cache, diameter)
-    run_scene(SCENES / "drum_run.in",
-              {"state": lattice, "D": diameter, "meshfile": mesh, "relax": relax_steps,
-               "save": 1, "write_state": tmp}, cache / f"make_{state.stem}", np=2, parse=False)
-    tmp.rename(state)
-    lattice.unlink()
-    return state

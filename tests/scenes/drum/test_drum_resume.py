@@ -306,6 +306,13 @@ def test_stock_wet_on_primitive_walls_refused_with_the_way_out(tmp_path):
     assert not (tmp_path / "r").exists()
 
 
+def test_paper_counts_switch_named(tmp_path):
+    msg = _refused(_cmd("drum_dry", tmp_path / "r", "-var", "paper_counts", "2", preset="full"),
+                   tmp_path, tmp_path / "r")
+    assert "paper_counts = 2" in msg and "must be 1" in msg and "or 0" in msg
+    assert not (tmp_path / "r").exists()
+
+
 def test_absolute_input_from_another_folder_says_casedir(tmp_path):
     msg = _refused(_cmd("drum_dry", tmp_path / "r", casedir=False), tmp_path, tmp_path / "r")
     assert "-var casedir" in msg

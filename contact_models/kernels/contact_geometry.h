@@ -24,9 +24,9 @@
 namespace wetdem {
 namespace geometry {
 
-constexpr double kTangentialMassFactor = 2.0 / 7.0;   // m_t / m*
-constexpr double kRollingInertiaFactor = 7.0 / 5.0;   // I_r / J
-constexpr double kCoupleInertiaFactor = 2.0 / 5.0;    // I_c / J (twisting, free rolling)
+constexpr double kTangentialMassFactor = 2.0 / 7.0;  // m_t / m*
+constexpr double kRollingInertiaFactor = 7.0 / 5.0;  // I_r / J
+constexpr double kCoupleInertiaFactor = 2.0 / 5.0;   // I_c / J (twisting, free rolling)
 
 // Two spheres (the per-contact forms used in the contact loop).
 WETDEM_HOT_INLINE double pair_effective_radius(double ri, double rj) { return ri * rj / (ri + rj); }
@@ -35,8 +35,7 @@ WETDEM_HOT_INLINE double pair_effective_mass(double mi, double mj) { return mi *
 WETDEM_HOT_INLINE double pair_rolling_inertia(double ai, double aj) { return ai * aj / (ai + aj); }
 
 // sqrt(J) of one contact: pair, or sphere i on a wall (sqrt(mi) ri).
-WETDEM_HOT_INLINE double sqrt_rolling_inertia(double mi, double ri, double mj, double rj,
-                                              bool wall)
+WETDEM_HOT_INLINE double sqrt_rolling_inertia(double mi, double ri, double mj, double rj, bool wall)
 {
   if (wall) return std::sqrt(mi) * ri;
   return std::sqrt(pair_rolling_inertia(mi * ri * ri, mj * rj * rj));
@@ -62,9 +61,9 @@ inline double tangential_mass(double meff) { return kTangentialMassFactor * meff
 
 // The geometry of one contact (or the worst case of a type pair, fix check/timestep/lsd).
 struct ContactGeometry {
-  double Rstar;   // R* [m]
-  double meff;    // m* [kg]
-  double J;       // J [kg m^2]
+  double Rstar;  // R* [m]
+  double meff;   // m* [kg]
+  double J;      // J [kg m^2]
 };
 
 // Spheres (mi, ri) and (mj, rj); mj = rj = 0: sphere i on a wall.

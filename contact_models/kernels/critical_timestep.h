@@ -43,36 +43,36 @@ constexpr double kInfinity = std::numeric_limits<double>::infinity();
 // Returns +infinity when k = c = 0 (no element) and 0 when m <= 0.
 inline double spring_dashpot_critical_step(double k, double c, double m)
 {
-    if (!(m > 0.0)) return 0.0;
-    if (k <= 0.0 && c <= 0.0) return kInfinity;
-    const double kk = k > 0.0 ? k : 0.0;
-    const double cc = c > 0.0 ? c : 0.0;
-    return 4.0 * m / (cc + std::sqrt(cc * cc + 4.0 * kk * m));
+  if (!(m > 0.0)) return 0.0;
+  if (k <= 0.0 && c <= 0.0) return kInfinity;
+  const double kk = k > 0.0 ? k : 0.0;
+  const double cc = c > 0.0 ? c : 0.0;
+  return 4.0 * m / (cc + std::sqrt(cc * cc + 4.0 * kk * m));
 }
 
 // The same written in the oscillator's natural frequency omega0 [rad/s] and damping ratio zeta:
 // h_crit = (2/omega0)(sqrt(1 + zeta^2) - zeta), evaluated as 2/(omega0 (sqrt(1+zeta^2) + zeta)).
 inline double oscillator_critical_step(double omega0, double zeta)
 {
-    if (!(omega0 > 0.0)) return kInfinity;
-    return 2.0 / (omega0 * (std::sqrt(1.0 + zeta * zeta) + zeta));
+  if (!(omega0 > 0.0)) return kInfinity;
+  return 2.0 / (omega0 * (std::sqrt(1.0 + zeta * zeta) + zeta));
 }
 
 // Pure dashpot c on an effective mass m: h_crit = 2 m / c [s].
 inline double dashpot_critical_step(double c, double m)
 {
-    return spring_dashpot_critical_step(0.0, c, m);
+  return spring_dashpot_critical_step(0.0, c, m);
 }
 
 // Contact duration of the linear spring-dashpot (half period of the damped oscillation),
 // t_c = pi / (omega0 sqrt(1 - zeta^2)) [s]; +infinity for zeta >= 1 (no rebound).
 inline double contact_duration(double k, double c, double m)
 {
-    if (!(k > 0.0) || !(m > 0.0)) return kInfinity;
-    const double omega0 = std::sqrt(k / m);
-    const double zeta = c / (2.0 * std::sqrt(k * m));
-    if (zeta >= 1.0) return kInfinity;
-    return kPi / (omega0 * std::sqrt(1.0 - zeta * zeta));
+  if (!(k > 0.0) || !(m > 0.0)) return kInfinity;
+  const double omega0 = std::sqrt(k / m);
+  const double zeta = c / (2.0 * std::sqrt(k * m));
+  if (zeta >= 1.0) return kInfinity;
+  return kPi / (omega0 * std::sqrt(1.0 - zeta * zeta));
 }
 
 // R*, m* and the inertias of the elements: kernels/contact_geometry.h (rj, mj <= 0: a wall).
@@ -85,18 +85,18 @@ using geometry::tangential_mass;
 // skin between two checks: v_rel h check_every < s  ->  h_crit = s / (v_rel check_every).
 inline double skin_travel_critical_step(double skin, double v_rel, int check_every)
 {
-    if (!(v_rel > 0.0)) return kInfinity;
-    const int n = check_every > 1 ? check_every : 1;
-    return skin / (v_rel * n);
+  if (!(v_rel > 0.0)) return kInfinity;
+  const int n = check_every > 1 ? check_every : 1;
+  return skin / (v_rel * n);
 }
 
 // One checked element: its critical step and the fraction of it that is allowed.
 struct Limit {
-    double t_crit;     // critical step [s]
-    double fraction;   // allowed dt / t_crit (0 < fraction <= 1)
-    double safe_dt() const { return fraction * t_crit; }
-    double ratio(double dt) const { return t_crit > 0.0 ? dt / t_crit : kInfinity; }
-    bool violated(double dt) const { return dt > safe_dt(); }
+  double t_crit;    // critical step [s]
+  double fraction;  // allowed dt / t_crit (0 < fraction <= 1)
+  double safe_dt() const { return fraction * t_crit; }
+  double ratio(double dt) const { return t_crit > 0.0 ? dt / t_crit : kInfinity; }
+  bool violated(double dt) const { return dt > safe_dt(); }
 };
 
 }  // namespace timestep

@@ -34,7 +34,7 @@ constexpr double kPi = 3.14159265358979323846;
 // Lian et al. (1993) rupture distance D = (1 + theta/2) V^(1/3)  [m], theta in rad, V in m^3.
 inline double rupture_distance(double theta, double volume)
 {
-    return (1.0 + 0.5 * theta) * std::cbrt(volume);
+  return (1.0 + 0.5 * theta) * std::cbrt(volume);
 }
 
 // Shi & McCarthy (2008) volume split, as used by stock LIGGGHTS easo/capillary/viscous:
@@ -45,45 +45,52 @@ inline double rupture_distance(double theta, double volume)
 // Returns V_i [m^3]; kj = 1/r_j [1/m].
 inline double shi_mccarthy_share(double ri, double kj, double content_i)
 {
-    // r_j/(r_i + r_j) = 1/(1 + r_i*k_j)
-    const double q = 1.0 / (1.0 + ri * kj);
-    return 0.5 * content_i * (4.0 / 3.0) * kPi * ri * ri * ri * (1.0 - std::sqrt(1.0 - q * q));
+  // r_j/(r_i + r_j) = 1/(1 + r_i*k_j)
+  const double q = 1.0 / (1.0 + ri * kj);
+  return 0.5 * content_i * (4.0 / 3.0) * kPi * ri * ri * ri * (1.0 - std::sqrt(1.0 - q * q));
 }
 
 // Pair constants, mapped once per type pair (or per radius pair) at setup.
 struct BridgeParams {
-    double r1;        // radius of sphere 1 [m] (the adapter passes the smaller one)
-    double k2;        // 1/r2 [1/m]; 0 = plane
-    double r2;        // r2 [m] (any value for a plane)
-    double theta;     // contact angle [rad], 0 <= theta < pi/2
-    double cos_t;     // cos(theta)
-    double sin_t;     // sin(theta)
-    double gamma;     // surface tension [N/m]
-    double mu;        // liquid viscosity [Pa s]; 0 switches the viscous term off
-    double d_min;     // viscous clamp distance [m] (Gao et al. 2011: 10 um)
+  double r1;     // radius of sphere 1 [m] (the adapter passes the smaller one)
+  double k2;     // 1/r2 [1/m]; 0 = plane
+  double r2;     // r2 [m] (any value for a plane)
+  double theta;  // contact angle [rad], 0 <= theta < pi/2
+  double cos_t;  // cos(theta)
+  double sin_t;  // sin(theta)
+  double gamma;  // surface tension [N/m]
+  double mu;     // liquid viscosity [Pa s]; 0 switches the viscous term off
+  double d_min;  // viscous clamp distance [m] (Gao et al. 2011: 10 um)
 };
 
-inline BridgeParams make_params(double r1, double k2, double theta, double gamma, double mu, double d_min)
+inline BridgeParams make_params(double r1, double k2, double theta, double gamma, double mu,
+                                double d_min)
 {
-    BridgeParams p;
-    p.r1 = r1; p.k2 = k2; p.r2 = k2 > 0.0 ? 1.0 / k2 : 0.0; p.theta = theta;
-    p.cos_t = std::cos(theta); p.sin_t = std::sin(theta);
-    p.gamma = gamma; p.mu = mu; p.d_min = d_min;
-    return p;
+  BridgeParams p;
+  p.r1 = r1;
+  p.k2 = k2;
+  p.r2 = k2 > 0.0 ? 1.0 / k2 : 0.0;
+  p.theta = theta;
+  p.cos_t = std::cos(theta);
+  p.sin_t = std::sin(theta);
+  p.gamma = gamma;
+  p.mu = mu;
+  p.d_min = d_min;
+  return p;
 }
 
 // Toroidal geometry for a given filling angle beta1 (one evaluation of the closed form).
 struct ArcGeometry {
-    double beta1;         // filling angle on sphere 1 [rad]
-    double sb2, cb2;      // sin, cos of the filling angle on sphere 2 (beta2_of() gives the angle)
-    double kappa1;        // signed meridian curvature 1/rho1 [1/m]
-    double a1, a2;        // contact-line radii r1 sin(beta1), r2 sin(beta2) [m]
-    double volume;        // liquid volume [m^3]
-    double y_star;        // radius of the force-evaluation section (the gorge) [m]
-    double s_star;        // sin of the meridian normal angle there (1 at a true gorge)
+  double beta1;     // filling angle on sphere 1 [rad]
+  double sb2, cb2;  // sin, cos of the filling angle on sphere 2 (beta2_of() gives the angle)
+  double kappa1;    // signed meridian curvature 1/rho1 [1/m]
+  double a1, a2;    // contact-line radii r1 sin(beta1), r2 sin(beta2) [m]
+  double volume;    // liquid volume [m^3]
+  double y_star;    // radius of the force-evaluation section (the gorge) [m]
+  double s_star;    // sin of the meridian normal angle there (1 at a true gorge)
 };
 
-inline double beta2_of(const ArcGeometry& g) { return std::atan2(g.sb2, g.cb2); }
+inline double beta2_of(const ArcGeometry &g) { return std::atan2(g.sb2, g.cb2); }
 
 // Below this k2*r1 the second body is treated as a plane (relative geometry error ~1e-7).
 constexpr double kPlaneK2R1 = 1e-7;
@@ -101,48 +108,48 @@ constexpr double kGLw[3] = {0.4679139345726910, 0.3607615730481386, 0.1713244923
 // normal angle at P1, dalpha = alpha2 - alpha1 (both only needed for strongly curved arcs).
 inline bool strongly_curved(double kappa, double len2)  // |kappa| * chord/2 >= 1/4
 {
-    return 16.0 * kappa * kappa * len2 >= 1.0;
+  return 16.0 * kappa * kappa * len2 >= 1.0;
 }
 
 inline double revolution_volume(double x1, double y1, double x2, double y2, double kappa,
                                 double sa1, double ca1, double sa2, double ca2, double dalpha)
 {
-    const double ex = x2 - x1, ey = y2 - y1;
-    const double len2 = ex * ex + ey * ey;
-    if (!(len2 > 0.0)) return 0.0;
-    if (!strongly_curved(kappa, len2)) {
-        const double len = std::sqrt(len2);
-        const double c = 0.5 * len;
-        const double kc = kappa * c;
-        const double ux = ex / len, uy = ey / len;   // chord direction
-        const double nx = -uy, ny = ux;              // chord normal, away from the axis
-        const double my = 0.5 * (y1 + y2);
-        const double sc = std::sqrt(1.0 - kc * kc);
-        double sum = 0.0;
-        for (int i = 0; i < 3; ++i) {
-            const double t = kGLx[i] * c;
-            const double kt = kappa * t;
-            const double st = std::sqrt(1.0 - kt * kt);              // same for +t and -t
-            const double delta = kappa * (c * c - t * t) / (st + sc);  // sagitta at +-t
-            const double dd = kt / st;                                 // -d(delta)/dt at +t
-            const double yb = my - delta * ny;
-            const double yp = yb + t * uy, ym = yb - t * uy;
-            sum += kGLw[i] * (yp * yp * (ux + dd * nx) + ym * ym * (ux - dd * nx));
-        }
-        return kPi * sum * c;
+  const double ex = x2 - x1, ey = y2 - y1;
+  const double len2 = ex * ex + ey * ey;
+  if (!(len2 > 0.0)) return 0.0;
+  if (!strongly_curved(kappa, len2)) {
+    const double len = std::sqrt(len2);
+    const double c = 0.5 * len;
+    const double kc = kappa * c;
+    const double ux = ex / len, uy = ey / len;  // chord direction
+    const double nx = -uy, ny = ux;             // chord normal, away from the axis
+    const double my = 0.5 * (y1 + y2);
+    const double sc = std::sqrt(1.0 - kc * kc);
+    double sum = 0.0;
+    for (int i = 0; i < 3; ++i) {
+      const double t = kGLx[i] * c;
+      const double kt = kappa * t;
+      const double st = std::sqrt(1.0 - kt * kt);                // same for +t and -t
+      const double delta = kappa * (c * c - t * t) / (st + sc);  // sagitta at +-t
+      const double dd = kt / st;                                 // -d(delta)/dt at +t
+      const double yb = my - delta * ny;
+      const double yp = yb + t * uy, ym = yb - t * uy;
+      sum += kGLw[i] * (yp * yp * (ux + dd * nx) + ym * ym * (ux - dd * nx));
     }
-    // strongly curved arc: closed form in the normal angle alpha, x = xc - rho cos(alpha),
-    // y = yc - rho sin(alpha), with rho = 1/kappa (|rho| <= 4c: mild cancellation only).
-    const double rho = 1.0 / kappa;
-    const double yc = y1 + rho * sa1;
-    const double s2a = 0.5 * dalpha - 0.5 * (sa2 * ca2 - sa1 * ca1);
-    const double s3a = -(ca2 - ca1) + (ca2 * ca2 * ca2 - ca1 * ca1 * ca1) / 3.0;
-    return kPi * (rho * yc * yc * (ca1 - ca2) - 2.0 * yc * rho * rho * s2a + rho * rho * rho * s3a);
+    return kPi * sum * c;
+  }
+  // strongly curved arc: closed form in the normal angle alpha, x = xc - rho cos(alpha),
+  // y = yc - rho sin(alpha), with rho = 1/kappa (|rho| <= 4c: mild cancellation only).
+  const double rho = 1.0 / kappa;
+  const double yc = y1 + rho * sa1;
+  const double s2a = 0.5 * dalpha - 0.5 * (sa2 * ca2 - sa1 * ca1);
+  const double s3a = -(ca2 - ca1) + (ca2 * ca2 * ca2 - ca1 * ca1 * ca1) / 3.0;
+  return kPi * (rho * yc * yc * (ca1 - ca2) - 2.0 * yc * rho * rho * s2a + rho * rho * rho * s3a);
 }
 
 inline double cap_volume(double h, double r)  // spherical cap of height h on radius r [m^3]
 {
-    return (kPi / 3.0) * h * h * (3.0 * r - h);
+  return (kPi / 3.0) * h * h * (3.0 * r - h);
 }
 
 }  // namespace detail
@@ -155,78 +162,92 @@ inline double cap_volume(double h, double r)  // spherical cap of height h on ra
 //                 (cos(theta) + kappa1 r2) sin(beta2) + sin(theta) cos(beta2) = Q
 // (docs/liquid-bridge.md, "Relation between the two filling angles"). One sin/cos pair and a
 // few square roots per evaluation: half-angle terms use 1 - cos(b) = sin^2(b)/(1 + cos(b)).
-inline ArcGeometry arc_geometry(const BridgeParams& p, double d, double beta1)
+inline ArcGeometry arc_geometry(const BridgeParams &p, double d, double beta1)
 {
-    ArcGeometry g;
-    const double r1 = p.r1;
-    const bool plane = p.k2 * r1 < kPlaneK2R1;
-    const double k2 = plane ? 0.0 : p.k2;
-    const double sb = std::sin(beta1), cb = std::cos(beta1);
-    const double omc = sb * sb / (1.0 + cb);              // 1 - cos(beta1), no cancellation
-    const double h1 = r1 * omc;
-    const double ca1 = cb * p.cos_t - sb * p.sin_t;       // alpha1 = beta1 + theta
-    const double sa1 = sb * p.cos_t + cb * p.sin_t;
-    const double Lp = 1.0 + (r1 + d) * k2;
-    const double num = d * (1.0 + 0.5 * d * k2) + Lp * h1;
-    const double den = Lp * ca1 + (1.0 - r1 * k2) * p.cos_t;
-    const double kappa1 = den / num;
-    const double a1 = r1 * sb;
+  ArcGeometry g;
+  const double r1 = p.r1;
+  const bool plane = p.k2 * r1 < kPlaneK2R1;
+  const double k2 = plane ? 0.0 : p.k2;
+  const double sb = std::sin(beta1), cb = std::cos(beta1);
+  const double omc = sb * sb / (1.0 + cb);  // 1 - cos(beta1), no cancellation
+  const double h1 = r1 * omc;
+  const double ca1 = cb * p.cos_t - sb * p.sin_t;  // alpha1 = beta1 + theta
+  const double sa1 = sb * p.cos_t + cb * p.sin_t;
+  const double Lp = 1.0 + (r1 + d) * k2;
+  const double num = d * (1.0 + 0.5 * d * k2) + Lp * h1;
+  const double den = Lp * ca1 + (1.0 - r1 * k2) * p.cos_t;
+  const double kappa1 = den / num;
+  const double a1 = r1 * sb;
 
-    double sb2, cb2, a2, h2;
-    if (plane) {
-        sb2 = 0.0; cb2 = 1.0; h2 = 0.0;
-        a2 = a1 + num * sb / (1.0 + cb);                   // a1 + num tan(beta1/2)
+  double sb2, cb2, a2, h2;
+  if (plane) {
+    sb2 = 0.0;
+    cb2 = 1.0;
+    h2 = 0.0;
+    a2 = a1 + num * sb / (1.0 + cb);  // a1 + num tan(beta1/2)
+  } else {
+    // beta2 = arg(zA) - arg(zB), zA = (P k2 + kappa1) + i Q k2, zB = (k2 cos th + kappa1) + i k2 sin th
+    const double P = kappa1 * (d + h1) - ca1;
+    const double Q = sa1 + kappa1 * a1;
+    const double xa = P * k2 + kappa1, ya = Q * k2;
+    const double xb = p.cos_t * k2 + kappa1, yb = p.sin_t * k2;
+    const double re = xa * xb + ya * yb, im = ya * xb - xa * yb;
+    const double inv = 1.0 / std::sqrt(re * re + im * im);
+    cb2 = re * inv;
+    sb2 = im * inv;
+    h2 = sb2 * sb2 / (1.0 + cb2) * p.r2;  // r2 (1 - cos beta2)
+    a2 = sb2 * p.r2;
+  }
+  // alpha2 = pi - beta2 - theta
+  const double sa2 = sb2 * p.cos_t + cb2 * p.sin_t;
+  const double ca2 = -(cb2 * p.cos_t - sb2 * p.sin_t);
+
+  // liquid volume = solid of revolution under the arc - the two spherical caps
+  const double x1 = r1 * cb;
+  const double x2 = r1 + d + h2;
+  double dalpha = 0.0;
+  if (detail::strongly_curved(kappa1, (x2 - x1) * (x2 - x1) + (a2 - a1) * (a2 - a1)))
+    dalpha = kPi - beta1 - std::atan2(sb2, cb2) - 2.0 * p.theta;
+  double vol = detail::revolution_volume(x1, a1, x2, a2, kappa1, sa1, ca1, sa2, ca2, dalpha);
+  vol -= detail::cap_volume(h1, r1);
+  if (!plane) vol -= detail::cap_volume(h2, p.r2);
+
+  // force section: the gorge (normal angle pi/2) if it lies on the arc (cos(alpha1) and
+  // cos(alpha2) of opposite sign), otherwise the contact line closest to it (docs, "Which
+  // section carries the force")
+  double y_star, s_star;
+  if (ca1 * ca2 > 0.0) {
+    if (std::fabs(ca1) <= std::fabs(ca2)) {
+      y_star = a1;
+      s_star = sa1;
     } else {
-        // beta2 = arg(zA) - arg(zB), zA = (P k2 + kappa1) + i Q k2, zB = (k2 cos th + kappa1) + i k2 sin th
-        const double P = kappa1 * (d + h1) - ca1;
-        const double Q = sa1 + kappa1 * a1;
-        const double xa = P * k2 + kappa1, ya = Q * k2;
-        const double xb = p.cos_t * k2 + kappa1, yb = p.sin_t * k2;
-        const double re = xa * xb + ya * yb, im = ya * xb - xa * yb;
-        const double inv = 1.0 / std::sqrt(re * re + im * im);
-        cb2 = re * inv; sb2 = im * inv;
-        h2 = sb2 * sb2 / (1.0 + cb2) * p.r2;                // r2 (1 - cos beta2)
-        a2 = sb2 * p.r2;
+      y_star = a2;
+      s_star = sa2;
     }
-    // alpha2 = pi - beta2 - theta
-    const double sa2 = sb2 * p.cos_t + cb2 * p.sin_t;
-    const double ca2 = -(cb2 * p.cos_t - sb2 * p.sin_t);
-
-    // liquid volume = solid of revolution under the arc - the two spherical caps
-    const double x1 = r1 * cb;
-    const double x2 = r1 + d + h2;
-    double dalpha = 0.0;
-    if (detail::strongly_curved(kappa1, (x2 - x1) * (x2 - x1) + (a2 - a1) * (a2 - a1)))
-        dalpha = kPi - beta1 - std::atan2(sb2, cb2) - 2.0 * p.theta;
-    double vol = detail::revolution_volume(x1, a1, x2, a2, kappa1, sa1, ca1, sa2, ca2, dalpha);
-    vol -= detail::cap_volume(h1, r1);
-    if (!plane) vol -= detail::cap_volume(h2, p.r2);
-
-    // force section: the gorge (normal angle pi/2) if it lies on the arc (cos(alpha1) and
-    // cos(alpha2) of opposite sign), otherwise the contact line closest to it (docs, "Which
-    // section carries the force")
-    double y_star, s_star;
-    if (ca1 * ca2 > 0.0) {
-        if (std::fabs(ca1) <= std::fabs(ca2)) { y_star = a1; s_star = sa1; }
-        else { y_star = a2; s_star = sa2; }
-    } else {
-        // rho2 = a1 - rho1 (1 - sin alpha1) = a1 - cos^2(alpha1) / ((1 + sin alpha1) kappa1);
-        // the gorge lies on the arc, so |cos(alpha1)/kappa1| <= d + h1 + h2 (bounded).
-        double t = 0.0;
-        if (kappa1 != 0.0) {
-            t = ca1 / kappa1;
-            const double tmax = d + h1 + h2;
-            if (t > tmax) t = tmax;
-            if (t < -tmax) t = -tmax;
-        }
-        y_star = a1 - ca1 * t / (1.0 + sa1);
-        s_star = 1.0;
+  } else {
+    // rho2 = a1 - rho1 (1 - sin alpha1) = a1 - cos^2(alpha1) / ((1 + sin alpha1) kappa1);
+    // the gorge lies on the arc, so |cos(alpha1)/kappa1| <= d + h1 + h2 (bounded).
+    double t = 0.0;
+    if (kappa1 != 0.0) {
+      t = ca1 / kappa1;
+      const double tmax = d + h1 + h2;
+      if (t > tmax) t = tmax;
+      if (t < -tmax) t = -tmax;
     }
+    y_star = a1 - ca1 * t / (1.0 + sa1);
+    s_star = 1.0;
+  }
 
-    g.beta1 = beta1; g.sb2 = sb2; g.cb2 = cb2; g.kappa1 = kappa1;
-    g.a1 = a1; g.a2 = a2;
-    g.volume = vol; g.y_star = y_star; g.s_star = s_star;
-    return g;
+  g.beta1 = beta1;
+  g.sb2 = sb2;
+  g.cb2 = cb2;
+  g.kappa1 = kappa1;
+  g.a1 = a1;
+  g.a2 = a2;
+  g.volume = vol;
+  g.y_star = y_star;
+  g.s_star = s_star;
+  return g;
 }
 
 // Static (capillary) force of the toroidal bridge, attractive positive [N]:
@@ -234,11 +255,11 @@ inline ArcGeometry arc_geometry(const BridgeParams& p, double d, double beta1)
 //   F = 2 pi gamma y sin(alpha) - pi y^2 dp,  dp = gamma (sin(alpha)/y - kappa1),
 //   F = pi gamma y (sin(alpha) + y kappa1);
 // at the gorge (sin = 1, y = rho2) this is the paper's pi gamma rho2 (rho1 + rho2)/rho1.
-inline double static_force(const BridgeParams& p, const ArcGeometry& g)
+inline double static_force(const BridgeParams &p, const ArcGeometry &g)
 {
-    if (!(g.y_star > 0.0)) return 0.0;   // neck pinched off: no load-carrying bridge
-    const double f = kPi * p.gamma * g.y_star * (g.s_star + g.y_star * g.kappa1);
-    return f;
+  if (!(g.y_star > 0.0)) return 0.0;  // neck pinched off: no load-carrying bridge
+  const double f = kPi * p.gamma * g.y_star * (g.s_star + g.y_star * g.kappa1);
+  return f;
 }
 
 // ---- Viscous term of Eq. (4) and its time integration ------------------------------------
@@ -301,8 +322,8 @@ inline double half_inverse_reduced_radius(double r1, double k2) { return 0.5 * (
 // supremum of the Eq. (4) coefficient at the clamp d_c = d_min. 0 for mu <= 0 or d_c <= 0.
 inline double lubrication_dashpot(double mu, double Rstar, double d_c)
 {
-    if (!(mu > 0.0) || !(d_c > 0.0)) return 0.0;
-    return 6.0 * kPi * mu * Rstar * Rstar / d_c;
+  if (!(mu > 0.0) || !(d_c > 0.0)) return 0.0;
+  return 6.0 * kPi * mu * Rstar * Rstar / d_c;
 }
 
 // Dashpot number b = c dt / m* [-] of a dashpot c [kg/s] on the effective mass m* [kg] over a
@@ -310,7 +331,7 @@ inline double lubrication_dashpot(double mu, double Rstar, double d_c)
 // reproduces Eq. (4) to a relative n b.
 inline double dashpot_number(double c, double dt, double meff)
 {
-    return meff > 0.0 ? c * dt / meff : 0.0;
+  return meff > 0.0 ? c * dt / meff : 0.0;
 }
 
 // Viscous force of Eq. (4), attractive positive [N], integrated implicitly (above):
@@ -320,66 +341,69 @@ inline double dashpot_number(double c, double dt, double meff)
 inline double viscous_force_implicit(double mu, double d_min, double inv2R, double rho2, double d,
                                      double v_n, double g)
 {
-    if (mu == 0.0 || !(rho2 > 0.0)) return 0.0;
-    const double dc = d > d_min ? d : d_min;
-    const double r2sq = rho2 * rho2;
-    const double den = dc + r2sq * inv2R;
-    const double K = 1.5 * kPi * mu * r2sq * r2sq;   // c = K / (dc den^2)
-    return K * v_n / (dc * den * den + K * g);
+  if (mu == 0.0 || !(rho2 > 0.0)) return 0.0;
+  const double dc = d > d_min ? d : d_min;
+  const double r2sq = rho2 * rho2;
+  const double den = dc + r2sq * inv2R;
+  const double K = 1.5 * kPi * mu * r2sq * r2sq;  // c = K / (dc den^2)
+  return K * v_n / (dc * den * den + K * g);
 }
 
 // Coefficient c of Eq. (4) [kg/s] (F_v = c v_n, explicit).
 inline double viscous_coefficient(double mu, double d_min, double inv2R, double rho2, double d)
 {
-    return viscous_force_implicit(mu, d_min, inv2R, rho2, d, 1.0, 0.0);
+  return viscous_force_implicit(mu, d_min, inv2R, rho2, d, 1.0, 0.0);
 }
 
 // Explicit Eq. (4) viscous force c v_n [N] (for evaluation and as the reference of the tests).
-inline double viscous_force(double mu, double d_min, double inv2R, double rho2, double d, double v_n)
+inline double viscous_force(double mu, double d_min, double inv2R, double rho2, double d,
+                            double v_n)
 {
-    return viscous_force_implicit(mu, d_min, inv2R, rho2, d, v_n, 0.0);
+  return viscous_force_implicit(mu, d_min, inv2R, rho2, d, v_n, 0.0);
 }
 
-inline double viscous_force(const BridgeParams& p, double rho2, double d, double v_n)
+inline double viscous_force(const BridgeParams &p, double rho2, double d, double v_n)
 {
-    return viscous_force(p.mu, p.d_min, half_inverse_reduced_radius(p.r1, p.k2), rho2, d, v_n);
+  return viscous_force(p.mu, p.d_min, half_inverse_reduced_radius(p.r1, p.k2), rho2, d, v_n);
 }
 
-inline double viscous_force_implicit(const BridgeParams& p, double rho2, double d, double v_n, double g)
+inline double viscous_force_implicit(const BridgeParams &p, double rho2, double d, double v_n,
+                                     double g)
 {
-    return viscous_force_implicit(p.mu, p.d_min, half_inverse_reduced_radius(p.r1, p.k2), rho2, d, v_n, g);
+  return viscous_force_implicit(p.mu, p.d_min, half_inverse_reduced_radius(p.r1, p.k2), rho2, d,
+                                v_n, g);
 }
 
 // g = n dt / m* [s/kg] of the implicit force for a bridge whose particles hold n_i and n_j
 // bridges (n = max(n_i, n_j, 1); a wall side counts 0), step dt [s], 1/m* [1/kg].
 inline double implicit_compliance(double n_i, double n_j, double dt, double inv_meff)
 {
-    double n = n_i > n_j ? n_i : n_j;
-    if (n < 1.0) n = 1.0;
-    return n * dt * inv_meff;
+  double n = n_i > n_j ? n_i : n_j;
+  if (n < 1.0) n = 1.0;
+  return n * dt * inv_meff;
 }
 
 // Warm-start state kept per bridge (contact history in LIGGGHTS).
 struct WarmStart {
-    double beta1;   // last converged filling angle on sphere 1 [rad]; <= 0: none
-    double slope;   // last d g / d beta1, g = V(beta1)/V - 1 [1/rad]; <= 0: none
-    double gap;     // gap of the last solve [m]; < 0: none
-    double dbdd;    // d beta1 / d gap along the last two solves [rad/m] (predictor)
+  double beta1;  // last converged filling angle on sphere 1 [rad]; <= 0: none
+  double slope;  // last d g / d beta1, g = V(beta1)/V - 1 [1/rad]; <= 0: none
+  double gap;    // gap of the last solve [m]; < 0: none
+  double dbdd;   // d beta1 / d gap along the last two solves [rad/m] (predictor)
 };
 
-constexpr double kDefaultTolerance = 4e-10;   // |V(beta1)/V - 1| at convergence
+constexpr double kDefaultTolerance = 4e-10;  // |V(beta1)/V - 1| at convergence
 
 enum SolveStatus { kConverged = 0, kPinched = 1, kTooLarge = 2, kRuptured = 3 };
 
 struct BridgeState {
-    ArcGeometry geo;
-    double F_static;      // [N], attractive positive
-    double d_rupture;     // [m]
-    int status;           // SolveStatus
-    int evaluations;      // closed-form evaluations used (for diagnostics)
+  ArcGeometry geo;
+  double F_static;   // [N], attractive positive
+  double d_rupture;  // [m]
+  int status;        // SolveStatus
+  int evaluations;   // closed-form evaluations used (for diagnostics)
 };
 
-constexpr double kBetaMax = 1.4;        // rad (80 deg): upper bracket for beta1
+constexpr double kBetaMax = 1.4;  // rad (80 deg): upper bracket for beta1
 constexpr int kMaxEvaluations = 60;
 
 // Solve V(beta1) = volume for the filling angle (safeguarded Newton/secant on g = V(beta1)/V - 1,
@@ -388,91 +412,93 @@ constexpr int kMaxEvaluations = 60;
 // distance the force is exactly 0 and status = kRuptured. 'warm' is read and updated.
 // d_rupture: the bridge's rupture distance (rupture_distance(theta, volume), precomputed once
 // per bridge by the LIGGGHTS adapter).
-inline BridgeState solve_bridge(const BridgeParams& p, double d, double volume, double d_rupture,
-                                WarmStart& warm, double tol = kDefaultTolerance)
+inline BridgeState solve_bridge(const BridgeParams &p, double d, double volume, double d_rupture,
+                                WarmStart &warm, double tol = kDefaultTolerance)
 {
-    BridgeState s;
-    s.d_rupture = d_rupture;
-    s.F_static = 0.0;
-    s.evaluations = 0;
-    s.status = kRuptured;
-    s.geo = ArcGeometry();
-    if (d > s.d_rupture || !(volume > 0.0)) return s;
-    if (d < 0.0) d = 0.0;
+  BridgeState s;
+  s.d_rupture = d_rupture;
+  s.F_static = 0.0;
+  s.evaluations = 0;
+  s.status = kRuptured;
+  s.geo = ArcGeometry();
+  if (d > s.d_rupture || !(volume > 0.0)) return s;
+  if (d < 0.0) d = 0.0;
 
-    // residual g = V(beta1)/V - 1 (relative volume error)
-    const double inv_volume = 1.0 / volume;
-    double lo = 0.0, hi = kBetaMax;
-    double b, slope;
-    const bool have_warm = warm.beta1 > 0.0 && warm.beta1 < kBetaMax;
-    if (have_warm) {
-        // predictor: the last filling angle moved along the last d(beta1)/d(gap)
-        b = warm.beta1;
-        if (warm.gap >= 0.0) {
-            const double bp = b + warm.dbdd * (d - warm.gap);
-            if (bp > 0.0 && bp < kBetaMax) b = bp;
-        }
-        slope = warm.slope;
+  // residual g = V(beta1)/V - 1 (relative volume error)
+  const double inv_volume = 1.0 / volume;
+  double lo = 0.0, hi = kBetaMax;
+  double b, slope;
+  const bool have_warm = warm.beta1 > 0.0 && warm.beta1 < kBetaMax;
+  if (have_warm) {
+    // predictor: the last filling angle moved along the last d(beta1)/d(gap)
+    b = warm.beta1;
+    if (warm.gap >= 0.0) {
+      const double bp = b + warm.dbdd * (d - warm.gap);
+      if (bp > 0.0 && bp < kBetaMax) b = bp;
+    }
+    slope = warm.slope;
+  } else {
+    // cold start: small-bridge scaling V ~ r1^3 beta1^4 (order of magnitude only)
+    b = 0.9 * std::sqrt(std::sqrt(volume / (p.r1 * p.r1 * p.r1)));
+    if (b >= kBetaMax) b = 0.5 * kBetaMax;
+    slope = 0.0;
+  }
+  double b_prev = 0.0, g_prev = 0.0;
+  bool have_prev = false;
+  ArcGeometry geo = arc_geometry(p, d, b);
+  s.evaluations = 1;
+  for (;;) {
+    const double gval = geo.volume * inv_volume - 1.0;
+    if (std::fabs(gval) <= tol) break;
+    if (gval < 0.0) lo = b;
+    else hi = b;
+    if (have_prev && b != b_prev) {
+      const double sl = (gval - g_prev) / (b - b_prev);
+      if (sl > 0.0) slope = sl;
+    }
+    double bn;
+    if (slope > 0.0 && std::isfinite(slope)) {
+      bn = b - gval / slope;
     } else {
-        // cold start: small-bridge scaling V ~ r1^3 beta1^4 (order of magnitude only)
-        b = 0.9 * std::sqrt(std::sqrt(volume / (p.r1 * p.r1 * p.r1)));
-        if (b >= kBetaMax) b = 0.5 * kBetaMax;
-        slope = 0.0;
+      // no slope yet: probe a small step to form a secant
+      bn = b * (gval < 0.0 ? 1.01 : 0.99);
     }
-    double b_prev = 0.0, g_prev = 0.0;
-    bool have_prev = false;
-    ArcGeometry geo = arc_geometry(p, d, b);
-    s.evaluations = 1;
-    for (;;) {
-        const double gval = geo.volume * inv_volume - 1.0;
-        if (std::fabs(gval) <= tol) break;
-        if (gval < 0.0) lo = b; else hi = b;
-        if (have_prev && b != b_prev) {
-            const double sl = (gval - g_prev) / (b - b_prev);
-            if (sl > 0.0) slope = sl;
-        }
-        double bn;
-        if (slope > 0.0 && std::isfinite(slope)) {
-            bn = b - gval / slope;
-        } else {
-            // no slope yet: probe a small step to form a secant
-            bn = b * (gval < 0.0 ? 1.01 : 0.99);
-        }
-        if (!(bn > lo && bn < hi)) bn = 0.5 * (lo + hi);
-        if (hi - lo < 1e-15 || s.evaluations >= kMaxEvaluations) break;
-        b_prev = b; g_prev = gval; have_prev = true;
-        b = bn;
-        geo = arc_geometry(p, d, b);
-        ++s.evaluations;
-    }
-    s.geo = geo;
-    if (have_warm && warm.gap >= 0.0 && d != warm.gap) {
-        const double db = (b - warm.beta1) / (d - warm.gap);
-        warm.dbdd = std::isfinite(db) ? db : 0.0;
-    } else if (!have_warm) {
-        warm.dbdd = 0.0;
-    }
-    warm.gap = d;
-    warm.beta1 = b;
-    warm.slope = slope > 0.0 && std::isfinite(slope) ? slope : 0.0;
+    if (!(bn > lo && bn < hi)) bn = 0.5 * (lo + hi);
+    if (hi - lo < 1e-15 || s.evaluations >= kMaxEvaluations) break;
+    b_prev = b;
+    g_prev = gval;
+    have_prev = true;
+    b = bn;
+    geo = arc_geometry(p, d, b);
+    ++s.evaluations;
+  }
+  s.geo = geo;
+  if (have_warm && warm.gap >= 0.0 && d != warm.gap) {
+    const double db = (b - warm.beta1) / (d - warm.gap);
+    warm.dbdd = std::isfinite(db) ? db : 0.0;
+  } else if (!have_warm) {
+    warm.dbdd = 0.0;
+  }
+  warm.gap = d;
+  warm.beta1 = b;
+  warm.slope = slope > 0.0 && std::isfinite(slope) ? slope : 0.0;
 
-    if (kBetaMax - b < 1e-9 && geo.volume < volume) {
-        s.status = kTooLarge;   // beyond the pendular range of this closed form
-    } else if (!(geo.y_star > 0.0)) {
-        s.status = kPinched;    // toroidal neck has closed before D_rupt: no static force
-    } else {
-        s.status = kConverged;
-    }
-    s.F_static = static_force(p, geo);
-    return s;
+  if (kBetaMax - b < 1e-9 && geo.volume < volume) {
+    s.status = kTooLarge;  // beyond the pendular range of this closed form
+  } else if (!(geo.y_star > 0.0)) {
+    s.status = kPinched;  // toroidal neck has closed before D_rupt: no static force
+  } else {
+    s.status = kConverged;
+  }
+  s.F_static = static_force(p, geo);
+  return s;
 }
 
-inline BridgeState solve_bridge(const BridgeParams& p, double d, double volume, WarmStart& warm,
+inline BridgeState solve_bridge(const BridgeParams &p, double d, double volume, WarmStart &warm,
                                 double tol = kDefaultTolerance)
 {
-    return solve_bridge(p, d, volume, rupture_distance(p.theta, volume), warm, tol);
+  return solve_bridge(p, d, volume, rupture_distance(p.theta, volume), warm, tol);
 }
-
 
 // Per-pair force table: for a fixed pair of radii, contact angle and volume (one type pair of a
 // monodisperse type, Shi & McCarthy or fixed volume) the static force and the gorge radius are
@@ -487,65 +513,69 @@ constexpr int kTableIntervals = 1024;
 constexpr double kTableTolerance = 1e-7;
 
 struct BridgeTable {
-    double r1, r2;        // radii the table is for [m] (r2 = 0: plane)
-    double d_rupture;     // [m]
-    double inv_h;         // 1 / grid spacing [1/m]
-    double f[kTableIntervals + 3];     // static force at d = (k - 1) h, k = 0 .. N + 2 [N]
-    double rho2[kTableIntervals + 3];  // gorge radius there [m]
+  double r1, r2;                     // radii the table is for [m] (r2 = 0: plane)
+  double d_rupture;                  // [m]
+  double inv_h;                      // 1 / grid spacing [1/m]
+  double f[kTableIntervals + 3];     // static force at d = (k - 1) h, k = 0 .. N + 2 [N]
+  double rho2[kTableIntervals + 3];  // gorge radius there [m]
 };
 
-inline void table_lookup(const BridgeTable& t, double d, double& F, double& rho2);
+inline void table_lookup(const BridgeTable &t, double d, double &F, double &rho2);
 
-inline bool build_table(const BridgeParams& p, double volume, double d_rupture, BridgeTable& t)
+inline bool build_table(const BridgeParams &p, double volume, double d_rupture, BridgeTable &t)
 {
-    t.r1 = p.r1;
-    t.r2 = p.k2 > 0.0 ? p.r2 : 0.0;
-    t.d_rupture = d_rupture;
-    const double h = d_rupture / kTableIntervals;
-    t.inv_h = 1.0 / h;
-    WarmStart w = {0.0, 0.0, -1.0, 0.0};
-    for (int k = 1; k <= kTableIntervals + 2; ++k) {
-        // the last point lies beyond D_rupt: tabulate the smooth continuation (never used alone)
-        const BridgeState s = solve_bridge(p, (k - 1) * h, volume, 2.0 * d_rupture, w);
-        t.f[k] = s.F_static;
-        t.rho2[k] = s.geo.y_star;
-    }
-    // d = -h: cubic extrapolation (the closed form is for d >= 0)
-    t.f[0] = 4.0 * t.f[1] - 6.0 * t.f[2] + 4.0 * t.f[3] - t.f[4];
-    t.rho2[0] = 4.0 * t.rho2[1] - 6.0 * t.rho2[2] + 4.0 * t.rho2[3] - t.rho2[4];
+  t.r1 = p.r1;
+  t.r2 = p.k2 > 0.0 ? p.r2 : 0.0;
+  t.d_rupture = d_rupture;
+  const double h = d_rupture / kTableIntervals;
+  t.inv_h = 1.0 / h;
+  WarmStart w = {0.0, 0.0, -1.0, 0.0};
+  for (int k = 1; k <= kTableIntervals + 2; ++k) {
+    // the last point lies beyond D_rupt: tabulate the smooth continuation (never used alone)
+    const BridgeState s = solve_bridge(p, (k - 1) * h, volume, 2.0 * d_rupture, w);
+    t.f[k] = s.F_static;
+    t.rho2[k] = s.geo.y_star;
+  }
+  // d = -h: cubic extrapolation (the closed form is for d >= 0)
+  t.f[0] = 4.0 * t.f[1] - 6.0 * t.f[2] + 4.0 * t.f[3] - t.f[4];
+  t.rho2[0] = 4.0 * t.rho2[1] - 6.0 * t.rho2[2] + 4.0 * t.rho2[3] - t.rho2[4];
 
-    double fmax = 0.0, rmax = 0.0;
-    for (int k = 1; k <= kTableIntervals + 1; ++k) {
-        fmax = std::fmax(fmax, std::fabs(t.f[k]));
-        rmax = std::fmax(rmax, std::fabs(t.rho2[k]));
-    }
-    if (!(fmax > 0.0) || !(rmax > 0.0)) return false;
-    w = WarmStart{0.0, 0.0, -1.0, 0.0};
-    for (int k = 0; k < kTableIntervals; ++k) {
-        const double d = (k + 0.5) * h;
-        const BridgeState s = solve_bridge(p, d, volume, 2.0 * d_rupture, w);
-        double f, r;
-        table_lookup(t, d, f, r);
-        if (!(std::fabs(f - s.F_static) <= kTableTolerance * fmax) ||
-            !(std::fabs(r - s.geo.y_star) <= kTableTolerance * rmax))
-            return false;
-    }
-    return true;
+  double fmax = 0.0, rmax = 0.0;
+  for (int k = 1; k <= kTableIntervals + 1; ++k) {
+    fmax = std::fmax(fmax, std::fabs(t.f[k]));
+    rmax = std::fmax(rmax, std::fabs(t.rho2[k]));
+  }
+  if (!(fmax > 0.0) || !(rmax > 0.0)) return false;
+  w = WarmStart{0.0, 0.0, -1.0, 0.0};
+  for (int k = 0; k < kTableIntervals; ++k) {
+    const double d = (k + 0.5) * h;
+    const BridgeState s = solve_bridge(p, d, volume, 2.0 * d_rupture, w);
+    double f, r;
+    table_lookup(t, d, f, r);
+    if (!(std::fabs(f - s.F_static) <= kTableTolerance * fmax) ||
+        !(std::fabs(r - s.geo.y_star) <= kTableTolerance * rmax))
+      return false;
+  }
+  return true;
 }
 
 // Static force and gorge radius at 0 <= d <= D_rupt from the table.
-inline void table_lookup(const BridgeTable& t, double d, double& F, double& rho2)
+inline void table_lookup(const BridgeTable &t, double d, double &F, double &rho2)
 {
-    const double x = (d > 0.0 ? d : 0.0) * t.inv_h;
-    int k = static_cast<int>(x);
-    if (k > kTableIntervals - 1) k = kTableIntervals - 1;
-    const double u = x - k;
-    const double* a = t.f + k;
-    F = a[1] + 0.5 * u * (a[2] - a[0] + u * (2.0 * a[0] - 5.0 * a[1] + 4.0 * a[2] - a[3] +
-                                            u * (3.0 * (a[1] - a[2]) + a[3] - a[0])));
-    const double* b = t.rho2 + k;
-    rho2 = b[1] + 0.5 * u * (b[2] - b[0] + u * (2.0 * b[0] - 5.0 * b[1] + 4.0 * b[2] - b[3] +
-                                               u * (3.0 * (b[1] - b[2]) + b[3] - b[0])));
+  const double x = (d > 0.0 ? d : 0.0) * t.inv_h;
+  int k = static_cast<int>(x);
+  if (k > kTableIntervals - 1) k = kTableIntervals - 1;
+  const double u = x - k;
+  const double *a = t.f + k;
+  F = a[1] + 0.5 * u *
+                 (a[2] - a[0] +
+                  u * (2.0 * a[0] - 5.0 * a[1] + 4.0 * a[2] - a[3] +
+                       u * (3.0 * (a[1] - a[2]) + a[3] - a[0])));
+  const double *b = t.rho2 + k;
+  rho2 = b[1] + 0.5 * u *
+                    (b[2] - b[0] +
+                     u * (2.0 * b[0] - 5.0 * b[1] + 4.0 * b[2] - b[3] +
+                          u * (3.0 * (b[1] - b[2]) + b[3] - b[0])));
 }
 
 }  // namespace liquid_bridge

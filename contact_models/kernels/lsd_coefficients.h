@@ -41,8 +41,8 @@ struct LsdDefaults {
   // k_t / k_n: equal normal and tangential periods of a sticking contact, because its tangential
   // mass is m_t = (2/7) m* (contact_geometry.h; Schaefer, Dippel & Wolf 1996; Luding 2008)
   double kt_over_kn = geometry::kTangentialMassFactor;
-  double rolling_stiffness = 2.25;    // c_r in k_r = c_r mu_r^2 R*^2 k_n (Ai et al. 2011)
-  double twisting_stiffness = 2.25;   // c_tw in k_tw = c_tw mu_tw^2 R*^2 k_n (this pack's choice)
+  double rolling_stiffness = 2.25;   // c_r in k_r = c_r mu_r^2 R*^2 k_n (Ai et al. 2011)
+  double twisting_stiffness = 2.25;  // c_tw in k_tw = c_tw mu_tw^2 R*^2 k_n (this pack's choice)
 };
 
 // The properties of one type pair, as given (k_n, k_t already in N/m).
@@ -58,8 +58,8 @@ struct LsdPairProperties {
 // Coefficients of the four elements of one type pair.
 struct LsdPairCoefficients {
   NormalLSD normal;
-  TangentialLSD tangential;   // mu_s = 0: off
-  RollingLSD rolling;         // rolling (mu_r) and twisting (mu_tw) elements; 0 = off
+  TangentialLSD tangential;  // mu_s = 0: off
+  RollingLSD rolling;        // rolling (mu_r) and twisting (mu_tw) elements; 0 = off
 };
 
 inline NormalLSD normal_coefficients(const LsdPairProperties &p)

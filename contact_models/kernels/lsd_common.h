@@ -75,10 +75,9 @@ WETDEM_HOT_INLINE void rotate_into_plane(double *__restrict h, const double *__r
 //   10:235; the element resumes sticking from exactly the force it slid with).
 // k > 0, inv_k = 1/k (passed to keep the division out of the step), cap >= 0.
 // Returns true while sliding. No sqrt unless sliding. h, rate, out distinct.
-WETDEM_HOT_INLINE bool spring_dashpot_slider3(double *__restrict h,
-                                              const double *__restrict rate, double k,
-                                              double inv_k, double gamma, double cap, double dt,
-                                              double *__restrict out)
+WETDEM_HOT_INLINE bool spring_dashpot_slider3(double *__restrict h, const double *__restrict rate,
+                                              double k, double inv_k, double gamma, double cap,
+                                              double dt, double *__restrict out)
 {
   h[0] += rate[0] * dt;
   h[1] += rate[1] * dt;
@@ -114,7 +113,7 @@ WETDEM_HOT_INLINE bool spring_dashpot_slider1(double &h, double rate, double k, 
 // (stamp - now = 2: a second evaluation in the same step); otherwise it is new (it broke and
 // re-formed, or was never seen: stamp - now <= 0 for a zeroed history at any step >= 0) and its
 // springs must start relaxed. Branch-free: |stamp - now - 1.5| <= 0.5.
-constexpr double kStampOffset = 2.0;   // stamp written = step + kStampOffset
+constexpr double kStampOffset = 2.0;  // stamp written = step + kStampOffset
 
 WETDEM_HOT_INLINE double contact_stamp(double now) { return now + kStampOffset; }
 

@@ -20,7 +20,7 @@
 namespace wetdem {
 
 struct LsdCriticalSteps {
-  double normal, tangential, rolling, twisting;   // [s]; +infinity: element off
+  double normal, tangential, rolling, twisting;  // [s]; +infinity: element off
 };
 
 inline LsdCriticalSteps lsd_critical_steps(const LsdPairCoefficients &c,
@@ -37,9 +37,8 @@ inline LsdCriticalSteps lsd_critical_steps(const LsdPairCoefficients &c,
                      ? spring_dashpot_critical_step(c.tangential.kt, c.tangential.gamma(m),
                                                     geometry::tangential_mass(m))
                      : inf;
-  s.rolling = r.rolling()
-                  ? spring_dashpot_critical_step(r.kr_R2 * R * R, r.gr_RsqrtJ * R * sqrtJ, I)
-                  : inf;
+  s.rolling =
+      r.rolling() ? spring_dashpot_critical_step(r.kr_R2 * R * R, r.gr_RsqrtJ * R * sqrtJ, I) : inf;
   s.twisting = r.twisting()
                    ? spring_dashpot_critical_step(r.ktw_R2 * R * R, r.gtw_RsqrtJ * R * sqrtJ, I)
                    : inf;

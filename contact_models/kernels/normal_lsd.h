@@ -26,8 +26,8 @@ inline double damping_ratio_from_restitution(double e)
 
 // Coefficients of one type pair, mapped once at setup.
 struct NormalLSD {
-  double kn = 0.0;          // spring stiffness [N/m]
-  double two_zeta = 0.0;    // 2 zeta [-]; gamma_n = two_zeta * sqrt(m* kn)
+  double kn = 0.0;        // spring stiffness [N/m]
+  double two_zeta = 0.0;  // 2 zeta [-]; gamma_n = two_zeta * sqrt(m* kn)
 
   static NormalLSD from_restitution(double kn, double e)
   {

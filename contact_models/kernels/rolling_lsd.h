@@ -45,8 +45,8 @@ struct RollingLSD {
   double gtw_RsqrtJ = 0.0;  // gamma_tw / (R* sqrt(J)) [sqrt(N/m)]
 
   // kn [N/m] > 0; mu_r, mu_tw >= 0; c_r, c_tw > 0; zeta_r, zeta_tw >= 0.
-  static RollingLSD make(double kn, double mu_r, double c_r, double zeta_r,
-                         double mu_tw, double c_tw, double zeta_tw)
+  static RollingLSD make(double kn, double mu_r, double c_r, double zeta_r, double mu_tw,
+                         double c_tw, double zeta_tw)
   {
     RollingLSD c;
     c.mu_r = mu_r;
@@ -90,8 +90,8 @@ struct RollingLSD {
   // mu_tw > 0): straight-line code, no tests of the coefficients.
   template<bool kRoll, bool kTwist>
   WETDEM_HOT_INLINE int step_on(double *__restrict theta_r, double &__restrict theta_tw,
-                                const double *__restrict n, const double *__restrict w,
-                                double Reff, double invR2, double sqrtJ, double Fn, double dt,
+                                const double *__restrict n, const double *__restrict w, double Reff,
+                                double invR2, double sqrtJ, double Fn, double dt,
                                 double *__restrict M) const
   {
     int sliding = 0;

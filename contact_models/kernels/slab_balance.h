@@ -20,13 +20,14 @@ namespace wetdem {
 
 // Weight of each of the P slabs whose boundaries are the fractions cuts[0] = 0 < ... < cuts[P] = 1
 // of the histogram's extent (bins cut by a boundary are shared in proportion to the overlap).
-inline std::vector<double> slab_weights(const std::vector<double> &hist, const std::vector<double> &cuts)
+inline std::vector<double> slab_weights(const std::vector<double> &hist,
+                                        const std::vector<double> &cuts)
 {
   const int nbins = static_cast<int>(hist.size());
   const int P = static_cast<int>(cuts.size()) - 1;
   std::vector<double> w(std::max(P, 0), 0.0);
   for (int k = 0; k < P; ++k) {
-    const double a = cuts[k] * nbins, b = cuts[k + 1] * nbins;   // in bin units
+    const double a = cuts[k] * nbins, b = cuts[k + 1] * nbins;  // in bin units
     const int ia = std::max(0, static_cast<int>(a)), ib = std::min(nbins - 1, static_cast<int>(b));
     for (int i = ia; i <= ib; ++i) {
       const double lo = std::max(a, static_cast<double>(i)), hi = std::min(b, i + 1.0);
@@ -67,17 +68,19 @@ inline std::vector<double> equal_weight_cuts(const std::vector<double> &hist, in
   double total = 0.0;
   for (double h : hist) total += h;
   if (total > 0.0 && nbins > 0) {
-    double acc = 0.0;   // cumulative weight up to the start of bin i
+    double acc = 0.0;  // cumulative weight up to the start of bin i
     int i = 0;
     for (int k = 1; k < P; ++k) {
       const double target = total * k / P;
       while (i < nbins - 1 && acc + hist[i] < target) acc += hist[i++];
-      const double frac = hist[i] > 0.0 ? std::min(1.0, std::max(0.0, (target - acc) / hist[i])) : 0.5;
+      const double frac =
+          hist[i] > 0.0 ? std::min(1.0, std::max(0.0, (target - acc) / hist[i])) : 0.5;
       cuts[k] = (i + frac) / nbins;
     }
   }
   if (static_cast<int>(old_cuts.size()) == P + 1)
-    for (int k = 1; k < P; ++k) cuts[k] = std::min(std::max(cuts[k], old_cuts[k - 1]), old_cuts[k + 1]);
+    for (int k = 1; k < P; ++k)
+      cuts[k] = std::min(std::max(cuts[k], old_cuts[k - 1]), old_cuts[k + 1]);
   // minimum width: push forward, then back from the end (feasible when P * min_width <= 1)
   const double mw = std::min(std::max(min_width, 0.0), 1.0 / P);
   for (int k = 1; k < P; ++k) cuts[k] = std::max(cuts[k], cuts[k - 1] + mw);

@@ -24,9 +24,9 @@ namespace wetdem {
 
 // Coefficients of one type pair, mapped once at setup.
 struct TangentialLSD {
-  double kt = 0.0;             // spring stiffness k_t [N/m]
-  double inv_kt = 0.0;         // 1 / k_t [m/N]
-  double mu = 0.0;             // sliding friction mu_s [-]; 0 switches the element off
+  double kt = 0.0;               // spring stiffness k_t [N/m]
+  double inv_kt = 0.0;           // 1 / k_t [m/N]
+  double mu = 0.0;               // sliding friction mu_s [-]; 0 switches the element off
   double gamma_per_sqrtm = 0.0;  // gamma_t = gamma_per_sqrtm * sqrt(m*)  [sqrt(kg)/s]
 
   // kt [N/m] > 0, mu >= 0, zeta_t >= 0 (damping ratio of the sticking tangential oscillator).

@@ -25,25 +25,28 @@ using namespace LAMMPS_NS;
 using namespace FixConst;
 
 FixBalanceSlab::FixBalanceSlab(LAMMPS *lmp, int narg, char **arg)
-  : Fix(lmp, narg, arg), nfreq_(0), thresh_(1.0), axis_(-1), nbins_(1000),
-    pair_cost_(0.0), mesh_cost_(0.35), next_(0), imb_before_(1.0), imb_after_(1.0), count_(0),
-    reported_(false)
+  : Fix(lmp, narg, arg), nfreq_(0), thresh_(1.0), axis_(-1), nbins_(1000), pair_cost_(0.0),
+    mesh_cost_(0.35), next_(0), imb_before_(1.0), imb_after_(1.0), count_(0), reported_(false)
 {
   if (narg < 5)
-    error->all(FLERR, "fix balance/slab: expected 'fix ID group balance/slab Nfreq thresh "
+    error->all(FLERR,
+               "fix balance/slab: expected 'fix ID group balance/slab Nfreq thresh "
                "[axis x|y|z] [pair_cost c] [mesh_cost c] [bins N]'");
   char *end = NULL;
   nfreq_ = static_cast<int>(strtol(arg[3], &end, 10));
   if (*end != '\0' || nfreq_ < 0)
-    error->all(FLERR, "fix balance/slab: Nfreq must be an integer >= 0 (steps; 0 = only at the "
+    error->all(FLERR,
+               "fix balance/slab: Nfreq must be an integer >= 0 (steps; 0 = only at the "
                "setup of each run)");
   thresh_ = strtod(arg[4], &end);
   if (*end != '\0' || !(thresh_ >= 1.0))
-    error->all(FLERR, "fix balance/slab: thresh must be a number >= 1.0 (max/mean of the slab "
+    error->all(FLERR,
+               "fix balance/slab: thresh must be a number >= 1.0 (max/mean of the slab "
                "weights above which the slabs are moved), e.g. 1.05");
   for (int iarg = 5; iarg < narg; iarg += 2) {
     if (iarg + 1 >= narg)
-      error->all(FLERR, "fix balance/slab: keyword without a value (axis, pair_cost, mesh_cost, bins)");
+      error->all(FLERR,
+                 "fix balance/slab: keyword without a value (axis, pair_cost, mesh_cost, bins)");
     const char *key = arg[iarg], *val = arg[iarg + 1];
     if (strcmp(key, "axis") == 0) {
       if (strcmp(val, "x") == 0) axis_ = 0;
@@ -53,12 +56,14 @@ FixBalanceSlab::FixBalanceSlab(LAMMPS *lmp, int narg, char **arg)
     } else if (strcmp(key, "pair_cost") == 0) {
       pair_cost_ = strtod(val, &end);
       if (*end != '\0' || !(pair_cost_ >= 0.0))
-        error->all(FLERR, "fix balance/slab: pair_cost must be a number >= 0 (cost of a neighbour "
+        error->all(FLERR,
+                   "fix balance/slab: pair_cost must be a number >= 0 (cost of a neighbour "
                    "pair relative to a particle)");
     } else if (strcmp(key, "mesh_cost") == 0) {
       mesh_cost_ = strtod(val, &end);
       if (*end != '\0' || !(mesh_cost_ >= 0.0))
-        error->all(FLERR, "fix balance/slab: mesh_cost must be a number >= 0 (cost of a mesh "
+        error->all(FLERR,
+                   "fix balance/slab: mesh_cost must be a number >= 0 (cost of a mesh "
                    "element relative to a particle)");
     } else if (strcmp(key, "bins") == 0) {
       nbins_ = static_cast<int>(strtol(val, &end, 10));
@@ -66,7 +71,9 @@ FixBalanceSlab::FixBalanceSlab(LAMMPS *lmp, int narg, char **arg)
         error->all(FLERR, "fix balance/slab: bins must be an integer in [10, 1000000]");
     } else {
       char msg[200];
-      snprintf(msg, sizeof msg, "fix balance/slab: unknown keyword '%s' (allowed: axis, pair_cost, mesh_cost, bins)", key);
+      snprintf(msg, sizeof msg,
+               "fix balance/slab: unknown keyword '%s' (allowed: axis, pair_cost, mesh_cost, bins)",
+               key);
       error->all(FLERR, msg);
     }
   }
@@ -85,8 +92,7 @@ int FixBalanceSlab::setmask() { return PRE_EXCHANGE; }
 
 void FixBalanceSlab::init()
 {
-  if (domain->triclinic)
-    error->all(FLERR, "fix balance/slab: triclinic boxes are not supported");
+  if (domain->triclinic) error->all(FLERR, "fix balance/slab: triclinic boxes are not supported");
   const int *g = comm->procgrid;
   int cut_dims = 0, dim = -1;
   for (int d = 0; d < 3; ++d)
@@ -96,14 +102,18 @@ void FixBalanceSlab::init()
     }
   if (cut_dims > 1) {
     char msg[250];
-    snprintf(msg, sizeof msg, "fix balance/slab: the processor grid must be slabs (one dimension "
-             "> 1, e.g. processors * 1 1), got %d %d %d", g[0], g[1], g[2]);
+    snprintf(msg, sizeof msg,
+             "fix balance/slab: the processor grid must be slabs (one dimension "
+             "> 1, e.g. processors * 1 1), got %d %d %d",
+             g[0], g[1], g[2]);
     error->all(FLERR, msg);
   }
   if (axis_ >= 0 && dim >= 0 && axis_ != dim) {
     char msg[250];
-    snprintf(msg, sizeof msg, "fix balance/slab: axis %c given, but the processor grid %d %d %d "
-             "cuts along %c", "xyz"[axis_], g[0], g[1], g[2], "xyz"[dim]);
+    snprintf(msg, sizeof msg,
+             "fix balance/slab: axis %c given, but the processor grid %d %d %d "
+             "cuts along %c",
+             "xyz"[axis_], g[0], g[1], g[2], "xyz"[dim]);
     error->all(FLERR, msg);
   }
   if (axis_ < 0) axis_ = dim >= 0 ? dim : 0;
@@ -202,9 +212,10 @@ void FixBalanceSlab::rebalance(bool report)
   // many short runs)
   if (report && comm->me == 0 && (imb_after_ != imb_before_ || !reported_)) {
     char line[300];
-    snprintf(line, sizeof line, "balance/slab: %d slabs along %c, first cut at %.6g m, work "
-             "imbalance (max/mean) %.3f -> %.3f\n", P, "xyz"[axis_],
-             domain->boxlo[axis_] + s[1] * prd, imb_before_, imb_after_);
+    snprintf(line, sizeof line,
+             "balance/slab: %d slabs along %c, first cut at %.6g m, work "
+             "imbalance (max/mean) %.3f -> %.3f\n",
+             P, "xyz"[axis_], domain -> boxlo[axis_] + s[1] * prd, imb_before_, imb_after_);
     if (screen) fputs(line, screen);
     if (logfile) fputs(line, logfile);
     reported_ = true;

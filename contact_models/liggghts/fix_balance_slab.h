@@ -22,7 +22,10 @@
 // Docs: docs/drum-cases.md "MPI".
 #ifdef FIX_CLASS
 
+// LIGGGHTS turns the style name into a string: no spaces in it
+// clang-format off
 FixStyle(balance/slab,FixBalanceSlab)
+// clang-format on
 
 #else
 
@@ -34,8 +37,9 @@ FixStyle(balance/slab,FixBalanceSlab)
 
 namespace LAMMPS_NS {
 
-class FixBalanceSlab : public Fix {
- public:
+class FixBalanceSlab : public Fix
+{
+public:
   FixBalanceSlab(class LAMMPS *, int, char **);
   int setmask();
   void init();
@@ -44,17 +48,17 @@ class FixBalanceSlab : public Fix {
   double compute_scalar();
   double compute_vector(int);
 
- private:
+private:
   void rebalance(bool report);
   void histogram(std::vector<double> &hist) const;
   double *split() const;
 
   int nfreq_;
   double thresh_;
-  int axis_;            // 0, 1, 2; -1 = the axis with more than one rank (set in init)
+  int axis_;  // 0, 1, 2; -1 = the axis with more than one rank (set in init)
   int nbins_;
-  double pair_cost_;   // weight of a particle = 1 + pair_cost * its neighbour count
-  double mesh_cost_;   // weight of a mesh element (owned by this rank, at its centre)
+  double pair_cost_;  // weight of a particle = 1 + pair_cost * its neighbour count
+  double mesh_cost_;  // weight of a mesh element (owned by this rank, at its centre)
   bigint next_;
   double imb_before_, imb_after_;
   int count_;

@@ -72,9 +72,8 @@ double parse_nonnegative(Error *error, const char *kw, const char *s)
 /* ---------------------------------------------------------------------- */
 
 FixCheckTimestepLSD::FixCheckTimestepLSD(LAMMPS *lmp, int narg, char **arg)
-  : Fix(lmp, narg, arg),
-    warnflag_(false), warn_unread_(false), f_spring_(0.2), f_travel_(1.0), vmax_user_(0.0),
-    ntypes_(0), limiting_(-1), ratio_safe_(0.0)
+  : Fix(lmp, narg, arg), warnflag_(false), warn_unread_(false), f_spring_(0.2), f_travel_(1.0),
+    vmax_user_(0.0), ntypes_(0), limiting_(-1), ratio_safe_(0.0)
 {
   int every = 1000;
   for (int iarg = 3; iarg < narg; iarg += 2) {
@@ -106,9 +105,12 @@ FixCheckTimestepLSD::FixCheckTimestepLSD(LAMMPS *lmp, int narg, char **arg)
       every = static_cast<int>(e);
     } else {
       char msg[300];
-      snprintf(msg, sizeof msg, "fix %s: unknown keyword '%s' (allowed: warn unknown_properties "
-               "spring_fraction travel_fraction vmax every; the liquid bridge's viscous dashpot is implicit "
-               "and has no step limit)", kStyle, kw);
+      snprintf(
+          msg, sizeof msg,
+          "fix %s: unknown keyword '%s' (allowed: warn unknown_properties "
+          "spring_fraction travel_fraction vmax every; the liquid bridge's viscous dashpot is implicit "
+          "and has no step limit)",
+          kStyle, kw);
       error->all(FLERR, msg);
     }
   }
@@ -121,10 +123,7 @@ FixCheckTimestepLSD::FixCheckTimestepLSD(LAMMPS *lmp, int narg, char **arg)
   extvector = 0;
 }
 
-int FixCheckTimestepLSD::setmask()
-{
-  return nevery > 0 ? END_OF_STEP : 0;
-}
+int FixCheckTimestepLSD::setmask() { return nevery > 0 ? END_OF_STEP : 0; }
 
 void FixCheckTimestepLSD::init()
 {
@@ -138,10 +137,7 @@ void FixCheckTimestepLSD::setup(int)
   evaluate(true);
 }
 
-void FixCheckTimestepLSD::end_of_step()
-{
-  evaluate(false);
-}
+void FixCheckTimestepLSD::end_of_step() { evaluate(false); }
 
 double FixCheckTimestepLSD::compute_scalar() { return ratio_safe_; }
 
@@ -224,9 +220,9 @@ namespace {
 
 // The contact-model instance and which of the pack's models it uses.
 struct ContactInstance {
-  PairGran *pg = NULL;       // the pair style, or
-  FixWallGran *fwg = NULL;   // one fix wall/gran
-  bool lsd = false;          // model lsd (with tangential lsd and rolling_friction lsd)
+  PairGran *pg = NULL;      // the pair style, or
+  FixWallGran *fwg = NULL;  // one fix wall/gran
+  bool lsd = false;         // model lsd (with tangential lsd and rolling_friction lsd)
 };
 
 ContactInstance contact_instance(Force *force, Fix *wall_fix, bool is_pair_style)
@@ -247,18 +243,20 @@ ContactInstance contact_instance(Force *force, Fix *wall_fix, bool is_pair_style
 }
 
 // (i, j) pairs to check: particle types present x (particle types present | wall types)
-std::vector<std::pair<int, int> > pairs_to_check(const ContactInstance &c,
-                                                 const std::vector<int> &present, int nt)
+std::vector<std::pair<int, int>> pairs_to_check(const ContactInstance &c,
+                                                const std::vector<int> &present, int nt)
 {
-  std::vector<std::pair<int, int> > pairs;
+  std::vector<std::pair<int, int>> pairs;
   if (c.pg) {
     for (size_t a = 0; a < present.size(); ++a)
-      for (size_t b = a; b < present.size(); ++b) pairs.push_back(std::make_pair(present[a], present[b]));
+      for (size_t b = a; b < present.size(); ++b)
+        pairs.push_back(std::make_pair(present[a], present[b]));
     return pairs;
   }
   std::vector<int> wtypes;
   if (c.fwg->is_mesh_wall()) {
-    for (int k = 0; k < c.fwg->n_meshes(); ++k) wtypes.push_back(c.fwg->mesh_list()[k]->atomTypeWall());
+    for (int k = 0; k < c.fwg->n_meshes(); ++k)
+      wtypes.push_back(c.fwg->mesh_list()[k]->atomTypeWall());
   } else {
     wtypes.push_back(c.fwg->atom_type_wall());
   }
@@ -280,9 +278,10 @@ void FixCheckTimestepLSD::add_contact_terms(Fix *wall_fix, bool is_pair_style)
   // the coefficients the adapters run with: the same reader and builders
   PropertyRegistry registry(lmp);
   const int nreg = registry.max_type();
-  const std::vector<wetdem::LsdPairCoefficients> coeff = wetdem_liggghts::map_pairs<wetdem::LsdPairCoefficients>(
-      wetdem_liggghts::read_lsd_properties(lmp, registry, wetdem_liggghts::kLsdAll),
-      [](const wetdem::LsdPairProperties &p) { return wetdem::lsd_pair_coefficients(p); });
+  const std::vector<wetdem::LsdPairCoefficients> coeff =
+      wetdem_liggghts::map_pairs<wetdem::LsdPairCoefficients>(
+          wetdem_liggghts::read_lsd_properties(lmp, registry, wetdem_liggghts::kLsdAll),
+          [](const wetdem::LsdPairProperties &p) { return wetdem::lsd_pair_coefficients(p); });
 
   std::vector<int> present;
   for (int t = 1; t <= ntypes_; ++t)
@@ -290,7 +289,7 @@ void FixCheckTimestepLSD::add_contact_terms(Fix *wall_fix, bool is_pair_style)
   const bool wall = (c.fwg != NULL);
   for (const auto &pr : pairs_to_check(c, present, ntypes_)) {
     const int i = pr.first, j = pr.second;
-    if (i > nreg || j > nreg) continue;   // no properties for these types (the models stop first)
+    if (i > nreg || j > nreg) continue;  // no properties for these types (the models stop first)
     // worst case of the type pair: lightest, largest (R*), smallest m r^2 (wall: j infinite)
     const TypeStats &si = stats_[i];
     const wetdem::geometry::ContactGeometry g = {
@@ -303,13 +302,15 @@ void FixCheckTimestepLSD::add_contact_terms(Fix *wall_fix, bool is_pair_style)
 }
 
 // the four spring-dashpot elements of one type pair (an element that is off has no term)
-void FixCheckTimestepLSD::add_lsd_terms(int i, int j, bool wall, const wetdem::LsdPairCoefficients &c,
+void FixCheckTimestepLSD::add_lsd_terms(int i, int j, bool wall,
+                                        const wetdem::LsdPairCoefficients &c,
                                         const wetdem::geometry::ContactGeometry &g)
 {
   const wetdem::LsdCriticalSteps s = wetdem::lsd_critical_steps(c, g);
-  const std::pair<const char *, double> elements[4] = {
-      {"normal spring-dashpot", s.normal}, {"tangential spring-dashpot", s.tangential},
-      {"rolling spring-dashpot", s.rolling}, {"twisting spring-dashpot", s.twisting}};
+  const std::pair<const char *, double> elements[4] = {{"normal spring-dashpot", s.normal},
+                                                       {"tangential spring-dashpot", s.tangential},
+                                                       {"rolling spring-dashpot", s.rolling},
+                                                       {"twisting spring-dashpot", s.twisting}};
   for (const auto &e : elements)
     if (std::isfinite(e.second)) terms_.push_back({e.first, i, j, wall, e.second, f_spring_});
 }
@@ -348,7 +349,9 @@ void FixCheckTimestepLSD::report_unread_properties()
   const std::string msg = std::string("check/timestep/lsd: fix property/global ") + list +
                           ": read by no model or fix of this run, so it has no effect (a misspelt "
                           "optional property leaves its default in force). Properties of the lsd "
-                          "models:" + all + ". Remove or rename it, or use 'fix ... "
+                          "models:" +
+                          all +
+                          ". Remove or rename it, or use 'fix ... "
                           "check/timestep/lsd unknown_properties warn' to run anyway";
   if (warn_unread_) {
     if (comm->me == 0) error->warning(FLERR, msg.c_str());
@@ -368,7 +371,8 @@ void FixCheckTimestepLSD::add_travel_term()
   double **v = atom->v;
   const int *mask = atom->mask;
   for (int i = 0; i < nlocal; ++i)
-    if (mask[i] & groupbit) v2max = std::max(v2max, v[i][0] * v[i][0] + v[i][1] * v[i][1] + v[i][2] * v[i][2]);
+    if (mask[i] & groupbit)
+      v2max = std::max(v2max, v[i][0] * v[i][0] + v[i][1] * v[i][1] + v[i][2] * v[i][2]);
   double vmesh2 = 0.0;
   const int nwall = modify->n_fixes_style_strict("wall/gran");
   for (int w = 0; w < nwall; ++w) {
@@ -378,7 +382,7 @@ void FixCheckTimestepLSD::add_travel_term()
       TriMesh *mesh = fwg->mesh_list()[k]->triMesh();
       if (!mesh->isMoving() || mesh->prop().getElementPropertyIndex("v") == -1) continue;
       MultiVectorContainer<double, 3, 3> *vn =
-          mesh->prop().getElementProperty<MultiVectorContainer<double, 3, 3> >("v");
+          mesh->prop().getElementProperty<MultiVectorContainer<double, 3, 3>>("v");
       const int ntri = mesh->sizeLocal();
       for (int t = 0; t < ntri; ++t)
         for (int node = 0; node < 3; ++node) {
@@ -396,9 +400,12 @@ void FixCheckTimestepLSD::add_travel_term()
   const double skin = neighbor->skin;
   if (!(vrel > 0.0) || !(skin > 0.0)) return;
   char name[200];
-  snprintf(name, sizeof name, "neighbour-list travel (skin %.3g m, relative speed %.3g m/s, "
-           "%d step(s) between list builds)", skin, vrel, nsteps);
-  terms_.push_back({name, 0, 0, false, ts::skin_travel_critical_step(skin, vrel, nsteps), f_travel_});
+  snprintf(name, sizeof name,
+           "neighbour-list travel (skin %.3g m, relative speed %.3g m/s, "
+           "%d step(s) between list builds)",
+           skin, vrel, nsteps);
+  terms_.push_back(
+      {name, 0, 0, false, ts::skin_travel_critical_step(skin, vrel, nsteps), f_travel_});
 }
 
 /* ---------------------------------------------------------------------- */
@@ -416,7 +423,8 @@ int FixCheckTimestepLSD::find_limits()
     if (limiting_ < 0 || terms_[k].fraction * terms_[k].t_crit <
                              tie * terms_[limiting_].fraction * terms_[limiting_].t_crit)
       limiting_ = static_cast<int>(k);
-    if (smallest < 0 || terms_[k].t_crit < tie * terms_[smallest].t_crit) smallest = static_cast<int>(k);
+    if (smallest < 0 || terms_[k].t_crit < tie * terms_[smallest].t_crit)
+      smallest = static_cast<int>(k);
   }
   return smallest;
 }
@@ -451,15 +459,18 @@ void FixCheckTimestepLSD::evaluate(bool at_setup)
   gather_type_stats();
   add_contact_terms(NULL, true);
   const int nwall = modify->n_fixes_style_strict("wall/gran");
-  for (int w = 0; w < nwall; ++w) add_contact_terms(modify->find_fix_style_strict("wall/gran", w), false);
+  for (int w = 0; w < nwall; ++w)
+    add_contact_terms(modify->find_fix_style_strict("wall/gran", w), false);
   add_travel_term();
   const int smallest = find_limits();
 
   const double dt = update->dt;
   char line[1024];
   if (limiting_ < 0) {
-    snprintf(line, sizeof line, "check/timestep/lsd: dt = %g s; no lsd contact element and no "
-             "motion yet: nothing limits the step", dt);
+    snprintf(line, sizeof line,
+             "check/timestep/lsd: dt = %g s; no lsd contact element and no "
+             "motion yet: nothing limits the step",
+             dt);
     if (at_setup && comm->me == 0) {
       if (screen) fprintf(screen, "%s\n", line);
       if (logfile) fprintf(logfile, "%s\n", line);
@@ -469,7 +480,8 @@ void FixCheckTimestepLSD::evaluate(bool at_setup)
 
   auto describe = [](const Term &t, char *buf, size_t len) {
     if (t.itype == 0) snprintf(buf, len, "%s", t.name.c_str());
-    else if (t.wall) snprintf(buf, len, "%s, atom type %d - wall type %d", t.name.c_str(), t.itype, t.jtype);
+    else if (t.wall)
+      snprintf(buf, len, "%s, atom type %d - wall type %d", t.name.c_str(), t.itype, t.jtype);
     else snprintf(buf, len, "%s, atom types %d-%d", t.name.c_str(), t.itype, t.jtype);
   };
   const Term &L = terms_[limiting_];
@@ -478,9 +490,11 @@ void FixCheckTimestepLSD::evaluate(bool at_setup)
   const bool exceeded = dt > safe;
   char what[400];
   describe(L, what, sizeof what);
-  int pos = snprintf(line, sizeof line, "check/timestep/lsd: dt = %g s, critical step %g s (%s), "
-                     "dt/t_crit = %.3g (allowed %.3g), largest safe dt = %g s: %s",
-                     dt, L.t_crit, what, dt / L.t_crit, L.fraction, safe, exceeded ? "EXCEEDED" : "ok");
+  int pos =
+      snprintf(line, sizeof line,
+               "check/timestep/lsd: dt = %g s, critical step %g s (%s), "
+               "dt/t_crit = %.3g (allowed %.3g), largest safe dt = %g s: %s",
+               dt, L.t_crit, what, dt / L.t_crit, L.fraction, safe, exceeded ? "EXCEEDED" : "ok");
   if (smallest != limiting_ && pos > 0 && pos < static_cast<int>(sizeof line)) {
     char what2[400];
     describe(terms_[smallest], what2, sizeof what2);
@@ -492,7 +506,8 @@ void FixCheckTimestepLSD::evaluate(bool at_setup)
   if (!exceeded || (warnflag_ && !report)) return;
 
   char msg[1400];
-  snprintf(msg, sizeof msg, "check/timestep/lsd: dt = %g s exceeds the limit of the %s: "
+  snprintf(msg, sizeof msg,
+           "check/timestep/lsd: dt = %g s exceeds the limit of the %s: "
            "dt/t_crit = %.3g > %.3g allowed; largest safe dt = %g s (reduce the timestep, "
            "soften the element, or use 'fix ... check/timestep/lsd warn yes' to run anyway)",
            dt, what, dt / L.t_crit, L.fraction, safe);

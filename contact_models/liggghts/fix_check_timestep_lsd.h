@@ -26,7 +26,10 @@
 // limiting element, largest safe dt, dt / t_crit).
 #ifdef FIX_CLASS
 
+// LIGGGHTS turns the style name into a string: no spaces in it
+// clang-format off
 FixStyle(check/timestep/lsd,FixCheckTimestepLSD)
+// clang-format on
 
 #else
 
@@ -40,13 +43,16 @@ FixStyle(check/timestep/lsd,FixCheckTimestepLSD)
 namespace wetdem {
 struct LsdPairCoefficients;
 struct NormalLSD;
-namespace geometry { struct ContactGeometry; }
+namespace geometry {
+struct ContactGeometry;
 }
+}  // namespace wetdem
 
 namespace LAMMPS_NS {
 
-class FixCheckTimestepLSD : public Fix {
- public:
+class FixCheckTimestepLSD : public Fix
+{
+public:
   FixCheckTimestepLSD(class LAMMPS *, int, char **);
   int setmask();
   void init();
@@ -57,19 +63,19 @@ class FixCheckTimestepLSD : public Fix {
 
   // one checked element of one type pair (or particle type - wall type)
   struct Term {
-    std::string name;    // e.g. "normal spring-dashpot"
-    int itype, jtype;    // atom types; jtype is a wall type if wall
+    std::string name;  // e.g. "normal spring-dashpot"
+    int itype, jtype;  // atom types; jtype is a wall type if wall
     bool wall;
-    double t_crit;       // critical step [s]
-    double fraction;     // allowed dt / t_crit
+    double t_crit;    // critical step [s]
+    double fraction;  // allowed dt / t_crit
   };
 
- private:
-  struct TypeStats {     // per atom type, over the atoms present and the insertion templates
+private:
+  struct TypeStats {  // per atom type, over the atoms present and the insertion templates
     double count;
-    double m_min;        // smallest mass [kg]
-    double a_min;        // smallest m r^2 [kg m^2]
-    double r_min, r_max; // radius range [m]
+    double m_min;         // smallest mass [kg]
+    double a_min;         // smallest m r^2 [kg m^2]
+    double r_min, r_max;  // radius range [m]
   };
 
   void gather_type_stats();
@@ -83,15 +89,15 @@ class FixCheckTimestepLSD : public Fix {
   bool print_verdict(const char *line, bool at_setup, bool exceeded);
 
   bool warnflag_;
-  bool warn_unread_;      // unknown_properties warn
+  bool warn_unread_;  // unknown_properties warn
   double f_spring_, f_travel_, vmax_user_;
   int ntypes_;
   std::vector<TypeStats> stats_;
   std::vector<Term> terms_;
-  int limiting_;          // index into terms_, -1 if none
-  double ratio_safe_;     // dt / safe dt of the limiting term
-  std::string last_key_;  // verdict of the last evaluation (re-checks print only on change)
-  std::string last_line_; // last line printed (a run's setup repeats it only if it changed)
+  int limiting_;           // index into terms_, -1 if none
+  double ratio_safe_;      // dt / safe dt of the limiting term
+  std::string last_key_;   // verdict of the last evaluation (re-checks print only on change)
+  std::string last_line_;  // last line printed (a run's setup repeats it only if it changed)
 };
 
 }  // namespace LAMMPS_NS

@@ -13,9 +13,9 @@ constexpr bool lsd_elements_together(int normal, int tangential, int rolling)
          (tangential == TANGENTIAL_LSD) == (rolling == ROLLING_LSD);
 }
 
-#define GRAN_MODEL(MODEL, TANGENTIAL, COHESION, ROLLING, SURFACE)                              \
-  static_assert(lsd_elements_together(MODEL, TANGENTIAL, ROLLING),                            \
-                "contact_models.whitelist: model lsd, tangential lsd and rolling_friction lsd "  \
+#define GRAN_MODEL(MODEL, TANGENTIAL, COHESION, ROLLING, SURFACE)                               \
+  static_assert(lsd_elements_together(MODEL, TANGENTIAL, ROLLING),                              \
+                "contact_models.whitelist: model lsd, tangential lsd and rolling_friction lsd " \
                 "must be used together: " #MODEL " " #TANGENTIAL " " #ROLLING);
 #include "style_contact_model.h"
 #undef GRAN_MODEL

@@ -26,7 +26,7 @@
 
 namespace {
 
-const char* kUsage =
+const char *kUsage =
     "usage: liquid-bridge --r1 R1 --r2 R2|inf --gap D --theta-deg T --volume V --gamma G\n"
     "                     [--mu MU] [--vn VN] [--dmin DMIN] [--dt DT --meff M [--bridges N]]\n"
     "Toroidal pendular liquid bridge (Gao et al. 2011, Eq. 4), SI units:\n"
@@ -48,134 +48,134 @@ const char* kUsage =
     "(forces attractive positive; 0 beyond d_rupture = (1 + theta/2) V^(1/3)).\n"
     "Exit status 3, forces null: no valid toroidal bridge (status pinched or volume_too_large).\n";
 
-int fail(const char* arg, const char* what)
+int fail(const char *arg, const char *what)
 {
-    std::fprintf(stderr, "liquid-bridge: error: argument %s: %s\n%s", arg, what, kUsage);
-    return 2;
+  std::fprintf(stderr, "liquid-bridge: error: argument %s: %s\n%s", arg, what, kUsage);
+  return 2;
 }
 
-bool parse_double(const char* s, double& out)
+bool parse_double(const char *s, double &out)
 {
-    if (!s || !*s) return false;
-    errno = 0;
-    char* end = nullptr;
-    out = std::strtod(s, &end);
-    return errno == 0 && end && *end == '\0' && std::isfinite(out);
+  if (!s || !*s) return false;
+  errno = 0;
+  char *end = nullptr;
+  out = std::strtod(s, &end);
+  return errno == 0 && end && *end == '\0' && std::isfinite(out);
 }
 
-void print_num(const char* key, double v, bool last = false)
+void print_num(const char *key, double v, bool last = false)
 {
-    if (std::isfinite(v))
-        std::printf("\"%s\": %.17g%s", key, v, last ? "" : ", ");
-    else
-        std::printf("\"%s\": null%s", key, last ? "" : ", ");
+  if (std::isfinite(v)) std::printf("\"%s\": %.17g%s", key, v, last ? "" : ", ");
+  else std::printf("\"%s\": null%s", key, last ? "" : ", ");
 }
 
 }  // namespace
 
-int main(int argc, char** argv)
+int main(int argc, char **argv)
 {
-    using namespace wetdem::liquid_bridge;
-    double r1 = NAN, r2 = NAN, gap = NAN, theta_deg = NAN, volume = NAN, gamma = NAN;
-    double mu = 0.0, vn = 0.0, dmin = 1e-5, dt = NAN, meff = NAN, nbridges = 1.0;
-    bool r2_inf = false;
+  using namespace wetdem::liquid_bridge;
+  double r1 = NAN, r2 = NAN, gap = NAN, theta_deg = NAN, volume = NAN, gamma = NAN;
+  double mu = 0.0, vn = 0.0, dmin = 1e-5, dt = NAN, meff = NAN, nbridges = 1.0;
+  bool r2_inf = false;
 
-    const int nopt = 12;
-    const char* names[nopt] = {"--r1", "--r2", "--gap", "--theta-deg", "--volume", "--gamma",
-                               "--mu", "--vn", "--dmin", "--dt", "--meff", "--bridges"};
-    double* targets[nopt] = {&r1, &r2, &gap, &theta_deg, &volume, &gamma, &mu, &vn, &dmin,
-                             &dt, &meff, &nbridges};
-    bool seen[nopt] = {false};
-    for (int i = 1; i < argc; ++i) {
-        std::string a = argv[i];
-        if (a == "--help" || a == "-h") {
-            std::fputs(kUsage, stdout);
-            return 0;
-        }
-        std::string inline_val;
-        bool has_inline = false;
-        const std::size_t eq = a.find('=');
-        if (a.rfind("--", 0) == 0 && eq != std::string::npos) {  // --name=value
-            inline_val = a.substr(eq + 1);
-            a = a.substr(0, eq);
-            has_inline = true;
-        }
-        int which = -1;
-        for (int k = 0; k < nopt; ++k)
-            if (a == names[k]) which = k;
-        if (which < 0) return fail(argv[i], "unknown argument");
-        if (seen[which]) return fail(names[which], "given more than once");
-        seen[which] = true;
-        if (!has_inline && i + 1 >= argc) return fail(names[which], "missing value");
-        const std::string val = has_inline ? inline_val : std::string(argv[++i]);
-        if (which == 1 && (val == "inf" || val == "Inf" || val == "infinity")) {
-            r2_inf = true;
-            continue;
-        }
-        if (!parse_double(val.c_str(), *targets[which]))
-            return fail(names[which], "not a finite number");
+  const int nopt = 12;
+  const char *names[nopt] = {"--r1", "--r2", "--gap",  "--theta-deg", "--volume", "--gamma",
+                             "--mu", "--vn", "--dmin", "--dt",        "--meff",   "--bridges"};
+  double *targets[nopt] = {&r1, &r2, &gap,  &theta_deg, &volume, &gamma,
+                           &mu, &vn, &dmin, &dt,        &meff,   &nbridges};
+  bool seen[nopt] = {false};
+  for (int i = 1; i < argc; ++i) {
+    std::string a = argv[i];
+    if (a == "--help" || a == "-h") {
+      std::fputs(kUsage, stdout);
+      return 0;
     }
-    if (!(r1 > 0.0)) return fail("--r1", "required, must be > 0");
-    if (!r2_inf && !(r2 > 0.0)) return fail("--r2", "required, must be > 0 or 'inf'");
-    if (!(gap >= 0.0)) return fail("--gap", "required, must be >= 0");
-    if (!(theta_deg >= 0.0 && theta_deg < 90.0))
-        return fail("--theta-deg", "required, must satisfy 0 <= theta < 90 (theta >= 90 deg would be a "
-                                   "non-wetting liquid whose bridge repels; not a pendular cohesion model)");
-    if (!(volume > 0.0)) return fail("--volume", "required, must be > 0");
-    if (!(gamma >= 0.0)) return fail("--gamma", "required, must be >= 0");
-    if (!(mu >= 0.0)) return fail("--mu", "must be >= 0");
-    if (!(dmin > 0.0)) return fail("--dmin", "must be > 0");
-    const bool implicit = !std::isnan(dt) || !std::isnan(meff);
-    if (implicit && !(dt > 0.0)) return fail("--dt", "must be > 0 (needed with --meff)");
-    if (implicit && !(meff > 0.0)) return fail("--meff", "must be > 0 (needed with --dt)");
-    if (!(nbridges >= 1.0)) return fail("--bridges", "must be >= 1");
+    std::string inline_val;
+    bool has_inline = false;
+    const std::size_t eq = a.find('=');
+    if (a.rfind("--", 0) == 0 && eq != std::string::npos) {  // --name=value
+      inline_val = a.substr(eq + 1);
+      a = a.substr(0, eq);
+      has_inline = true;
+    }
+    int which = -1;
+    for (int k = 0; k < nopt; ++k)
+      if (a == names[k]) which = k;
+    if (which < 0) return fail(argv[i], "unknown argument");
+    if (seen[which]) return fail(names[which], "given more than once");
+    seen[which] = true;
+    if (!has_inline && i + 1 >= argc) return fail(names[which], "missing value");
+    const std::string val = has_inline ? inline_val : std::string(argv[++i]);
+    if (which == 1 && (val == "inf" || val == "Inf" || val == "infinity")) {
+      r2_inf = true;
+      continue;
+    }
+    if (!parse_double(val.c_str(), *targets[which]))
+      return fail(names[which], "not a finite number");
+  }
+  if (!(r1 > 0.0)) return fail("--r1", "required, must be > 0");
+  if (!r2_inf && !(r2 > 0.0)) return fail("--r2", "required, must be > 0 or 'inf'");
+  if (!(gap >= 0.0)) return fail("--gap", "required, must be >= 0");
+  if (!(theta_deg >= 0.0 && theta_deg < 90.0))
+    return fail("--theta-deg",
+                "required, must satisfy 0 <= theta < 90 (theta >= 90 deg would be a "
+                "non-wetting liquid whose bridge repels; not a pendular cohesion model)");
+  if (!(volume > 0.0)) return fail("--volume", "required, must be > 0");
+  if (!(gamma >= 0.0)) return fail("--gamma", "required, must be >= 0");
+  if (!(mu >= 0.0)) return fail("--mu", "must be >= 0");
+  if (!(dmin > 0.0)) return fail("--dmin", "must be > 0");
+  const bool implicit = !std::isnan(dt) || !std::isnan(meff);
+  if (implicit && !(dt > 0.0)) return fail("--dt", "must be > 0 (needed with --meff)");
+  if (implicit && !(meff > 0.0)) return fail("--meff", "must be > 0 (needed with --dt)");
+  if (!(nbridges >= 1.0)) return fail("--bridges", "must be >= 1");
 
-    const double k2 = r2_inf ? 0.0 : 1.0 / r2;
-    const double theta = theta_deg * kPi / 180.0;
-    const BridgeParams p = make_params(r1, k2, theta, gamma, mu, dmin);
-    WarmStart warm = {0.0, 0.0, -1.0, 0.0};
-    const BridgeState s = solve_bridge(p, gap, volume, warm);
+  const double k2 = r2_inf ? 0.0 : 1.0 / r2;
+  const double theta = theta_deg * kPi / 180.0;
+  const BridgeParams p = make_params(r1, k2, theta, gamma, mu, dmin);
+  WarmStart warm = {0.0, 0.0, -1.0, 0.0};
+  const BridgeState s = solve_bridge(p, gap, volume, warm);
 
-    const char* status = "converged";
-    if (s.status == kPinched) status = "pinched";
-    else if (s.status == kTooLarge) status = "volume_too_large";
-    else if (s.status == kRuptured) status = "ruptured";
+  const char *status = "converged";
+  if (s.status == kPinched) status = "pinched";
+  else if (s.status == kTooLarge) status = "volume_too_large";
+  else if (s.status == kRuptured) status = "ruptured";
 
-    const bool invalid = s.status == kPinched || s.status == kTooLarge;
-    std::printf("{");
-    if (s.status == kRuptured || invalid) {
-        std::printf("\"beta1\": null, \"beta2\": null, \"rho1\": null, \"rho2\": null, ");
-        print_num("F_static", invalid ? NAN : 0.0);
-        print_num("F_viscous", invalid ? NAN : 0.0);
-        print_num("c_viscous", invalid ? NAN : 0.0);
-    } else {
-        print_num("beta1", s.geo.beta1);
-        print_num("beta2", beta2_of(s.geo));
-        print_num("rho1", s.geo.kappa1 != 0.0 ? 1.0 / s.geo.kappa1 : NAN);
-        print_num("rho2", s.geo.y_star);
-        print_num("F_static", s.F_static);
-        print_num("F_viscous", viscous_force(p, s.geo.y_star, gap, vn));
-        print_num("c_viscous", viscous_coefficient(p.mu, p.d_min, half_inverse_reduced_radius(r1, k2),
-                                                   s.geo.y_star, gap));
-    }
-    print_num("c_lubrication", lubrication_dashpot(mu, r1 / (1.0 + r1 * k2), dmin));
-    if (implicit) {
-        const double c_lub = lubrication_dashpot(mu, r1 / (1.0 + r1 * k2), dmin);
-        print_num("dashpot_number", dashpot_number(c_lub, dt, meff));
-        const double g = implicit_compliance(nbridges, 0.0, dt, 1.0 / meff);
-        const double fi = s.status == kRuptured ? 0.0 : viscous_force_implicit(p, s.geo.y_star, gap, vn, g);
-        print_num("F_viscous_implicit", invalid ? NAN : fi);
-    }
-    print_num("d_rupture", s.d_rupture);
-    std::printf("\"status\": \"%s\"}\n", status);
-    if (invalid) {
-        std::fprintf(stderr,
-                     "liquid-bridge: no valid toroidal bridge for these inputs (status %s: %s); "
-                     "no force printed\n",
-                     status,
-                     s.status == kPinched ? "the neck closes before the rupture distance"
-                                          : "the volume is beyond the pendular range of the model");
-        return 3;
-    }
-    return 0;
+  const bool invalid = s.status == kPinched || s.status == kTooLarge;
+  std::printf("{");
+  if (s.status == kRuptured || invalid) {
+    std::printf("\"beta1\": null, \"beta2\": null, \"rho1\": null, \"rho2\": null, ");
+    print_num("F_static", invalid ? NAN : 0.0);
+    print_num("F_viscous", invalid ? NAN : 0.0);
+    print_num("c_viscous", invalid ? NAN : 0.0);
+  } else {
+    print_num("beta1", s.geo.beta1);
+    print_num("beta2", beta2_of(s.geo));
+    print_num("rho1", s.geo.kappa1 != 0.0 ? 1.0 / s.geo.kappa1 : NAN);
+    print_num("rho2", s.geo.y_star);
+    print_num("F_static", s.F_static);
+    print_num("F_viscous", viscous_force(p, s.geo.y_star, gap, vn));
+    print_num("c_viscous", viscous_coefficient(p.mu, p.d_min, half_inverse_reduced_radius(r1, k2),
+                                               s.geo.y_star, gap));
+  }
+  print_num("c_lubrication", lubrication_dashpot(mu, r1 / (1.0 + r1 * k2), dmin));
+  if (implicit) {
+    const double c_lub = lubrication_dashpot(mu, r1 / (1.0 + r1 * k2), dmin);
+    print_num("dashpot_number", dashpot_number(c_lub, dt, meff));
+    const double g = implicit_compliance(nbridges, 0.0, dt, 1.0 / meff);
+    const double fi =
+        s.status == kRuptured ? 0.0 : viscous_force_implicit(p, s.geo.y_star, gap, vn, g);
+    print_num("F_viscous_implicit", invalid ? NAN : fi);
+  }
+  print_num("d_rupture", s.d_rupture);
+  std::printf("\"status\": \"%s\"}\n", status);
+  if (invalid) {
+    std::fprintf(stderr,
+                 "liquid-bridge: no valid toroidal bridge for these inputs (status %s: %s); "
+                 "no force printed\n",
+                 status,
+                 s.status == kPinched ? "the neck closes before the rupture distance"
+                                      : "the volume is beyond the pendular range of the model");
+    return 3;
+  }
+  return 0;
 }

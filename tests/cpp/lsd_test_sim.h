@@ -16,8 +16,8 @@
 
 namespace lsdsim {
 
-using wetdem::lsd::dot3;
 using wetdem::lsd::cross3;
+using wetdem::lsd::dot3;
 
 struct Sphere {
   double m = 0, R = 0, I = 0;
@@ -35,8 +35,8 @@ struct Sphere {
 
 struct Law {
   wetdem::NormalLSD normal;
-  wetdem::TangentialLSD tangential;   // mu = 0: off
-  wetdem::RollingLSD rolling;         // mu_r = mu_tw = 0: off
+  wetdem::TangentialLSD tangential;  // mu = 0: off
+  wetdem::RollingLSD rolling;        // mu_r = mu_tw = 0: off
 };
 
 struct History {
@@ -50,9 +50,9 @@ struct ContactResult {
   bool touching = false;
   double delta = 0, vn = 0, Fn = 0;
   double Ft[3] = {0, 0, 0};
-  double M[3] = {0, 0, 0};   // rolling + twisting torque on i
+  double M[3] = {0, 0, 0};  // rolling + twisting torque on i
   double Reff = 0;
-  int sliding = 0;   // bit 0 tangential, bit 1 rolling, bit 2 twisting
+  int sliding = 0;  // bit 0 tangential, bit 1 rolling, bit 2 twisting
 };
 
 // Forces/torques of one contact. b == nullptr: wall through point p with unit normal nw
@@ -117,7 +117,8 @@ inline ContactResult contact(const Law &law, History &h, Sphere &a, Sphere *b, d
     double *M = res.M;
     res.Reff = Reff;
     res.sliding |= law.rolling.step(h.th, h.tw, n, wrel, Reff, 1.0 / (Reff * Reff), std::sqrt(J),
-                                    res.Fn, dt, M) << 1;
+                                    res.Fn, dt, M)
+                   << 1;
     for (int k = 0; k < 3; ++k) {
       T[k] += M[k];
       if (b) b->t[k] -= M[k];

@@ -45,7 +45,8 @@ TEST(ContactGeometry, WallIsTheLimitOfAnInfinitelyLargeHeavySphere)
   EXPECT_NEAR(g.Rstar, w.Rstar, 1e-8 * w.Rstar);
   EXPECT_NEAR(g.meff, w.meff, 1e-8 * w.meff);
   EXPECT_NEAR(g.J, w.J, 1e-8 * w.J);
-  EXPECT_NEAR(sqrt_rolling_inertia(kMi, kRi, 0.0, 0.0, true), std::sqrt(w.J), 1e-15 * std::sqrt(w.J));
+  EXPECT_NEAR(sqrt_rolling_inertia(kMi, kRi, 0.0, 0.0, true), std::sqrt(w.J),
+              1e-15 * std::sqrt(w.J));
 }
 
 TEST(ContactGeometry, PairFormsAreTheGeneralOnes)

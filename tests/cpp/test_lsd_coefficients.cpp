@@ -39,7 +39,8 @@ ContactGeometry bead_pair()
 {
   // 2 mm and 4 mm glass beads
   const double rho = 2500.0, ri = 1e-3, rj = 2e-3;
-  const double mi = rho * 4.0 / 3.0 * M_PI * ri * ri * ri, mj = rho * 4.0 / 3.0 * M_PI * rj * rj * rj;
+  const double mi = rho * 4.0 / 3.0 * M_PI * ri * ri * ri,
+               mj = rho * 4.0 / 3.0 * M_PI * rj * rj * rj;
   return wetdem::geometry::sphere_contact(mi, ri, mj, rj);
 }
 
@@ -47,10 +48,12 @@ double zeta_n() { return -std::log(kE) / std::sqrt(M_PI * M_PI + std::log(kE) * 
 
 TEST(LsdCoefficients, DefaultTangentialElementHasTheNormalElementsStep)
 {
-  const auto s = wetdem::lsd_critical_steps(wetdem::lsd_pair_coefficients(glass(0.35, 0.0)), bead_pair());
+  const auto s =
+      wetdem::lsd_critical_steps(wetdem::lsd_pair_coefficients(glass(0.35, 0.0)), bead_pair());
   EXPECT_NEAR(s.tangential, s.normal, 1e-12 * s.normal);
   const double omega = std::sqrt(kKn / bead_pair().meff);
-  EXPECT_NEAR(s.normal, wetdem::timestep::oscillator_critical_step(omega, zeta_n()), 1e-12 * s.normal);
+  EXPECT_NEAR(s.normal, wetdem::timestep::oscillator_critical_step(omega, zeta_n()),
+              1e-12 * s.normal);
 }
 
 TEST(LsdCoefficients, ChangedDefaultChangesTheModelAndTheCheckedStepAlike)
@@ -82,9 +85,10 @@ TEST(LsdCoefficients, RollingAndTwistingStepsFollowTheirStiffnessDefaults)
   const double mu_r = 0.05;
   const ContactGeometry g = bead_pair();
   LsdDefaults d;
-  d.rolling_stiffness = 9.0;   // 4x the default: the rolling step halves (undamped part)
+  d.rolling_stiffness = 9.0;  // 4x the default: the rolling step halves (undamped part)
   const auto s = wetdem::lsd_critical_steps(wetdem::lsd_pair_coefficients(glass(0.35, mu_r)), g);
-  const auto s4 = wetdem::lsd_critical_steps(wetdem::lsd_pair_coefficients(glass(0.35, mu_r), d), g);
+  const auto s4 =
+      wetdem::lsd_critical_steps(wetdem::lsd_pair_coefficients(glass(0.35, mu_r), d), g);
   const double I = 0.4 * g.J;
   const double zeta = zeta_n() * std::sqrt(1.4 / 0.4);
   for (double c : {2.25, 9.0}) {
@@ -97,7 +101,7 @@ TEST(LsdCoefficients, RollingAndTwistingStepsFollowTheirStiffnessDefaults)
   const double omega_tw = std::sqrt(2.25 * mu_r * mu_r * g.Rstar * g.Rstar * kKn / I);
   const double expected_tw = wetdem::timestep::oscillator_critical_step(omega_tw, zeta_n());
   EXPECT_NEAR(s.twisting, expected_tw, 1e-12 * expected_tw);
-  EXPECT_DOUBLE_EQ(s4.twisting, s.twisting);   // c_r is not c_tw
+  EXPECT_DOUBLE_EQ(s4.twisting, s.twisting);  // c_r is not c_tw
 }
 
 TEST(LsdCoefficients, ZeroFrictionSwitchesTheElementAndItsStepLimitOff)
@@ -126,7 +130,8 @@ TEST(LsdCoefficients, GivenDampingRatiosReplaceTheRestitutionDefault)
   // undamped: the Verlet bound 2/omega
   const ContactGeometry g = bead_pair();
   const auto s = wetdem::lsd_critical_steps(c, g);
-  EXPECT_NEAR(s.tangential, 2.0 / std::sqrt(2.0 / 7.0 * kKn / (2.0 / 7.0 * g.meff)), 1e-12 * s.tangential);
+  EXPECT_NEAR(s.tangential, 2.0 / std::sqrt(2.0 / 7.0 * kKn / (2.0 / 7.0 * g.meff)),
+              1e-12 * s.tangential);
 }
 
 }  // namespace

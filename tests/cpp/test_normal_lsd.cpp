@@ -14,7 +14,7 @@ using lsdsim::Sphere;
 struct Collision {
   double e_measured;
   double duration;
-  double energy_error;   // max over the collision of |E(t) - E0| / E0, E = kinetic + k delta^2/2
+  double energy_error;  // max over the collision of |E(t) - E0| / E0, E = kinetic + k delta^2/2
 };
 
 // Two spheres of radii R1, R2 (R2 <= 0: a wall) approach head-on at relative speed v0.
@@ -99,14 +99,14 @@ const Case kCases[] = {{1e-3, 1e-3, "2+2 mm"}, {1e-3, 2e-3, "2+4 mm"}, {1e-3, -1
 
 TEST(NormalLSD, RestitutionAndDurationMatchTheDampedOscillator)
 {
-  const double kn = 1e4;   // N/m
+  const double kn = 1e4;  // N/m
   for (const Case &cs : kCases)
     for (double e : {0.3, 0.7, 0.95}) {
       const double rho = 2500.0;
       const double m1 = rho * 4.0 / 3.0 * M_PI * std::pow(cs.R1, 3);
       const double meff = cs.R2 > 0 ? m1 * (rho * 4.0 / 3.0 * M_PI * std::pow(cs.R2, 3)) /
-                                           (m1 + rho * 4.0 / 3.0 * M_PI * std::pow(cs.R2, 3))
-                                     : m1;
+                                          (m1 + rho * 4.0 / 3.0 * M_PI * std::pow(cs.R2, 3))
+                                    : m1;
       // independent expectation: damped oscillator with damping ratio from e,
       // ln e = -pi zeta / sqrt(1 - zeta^2)  <=>  zeta = -ln e / sqrt(pi^2 + ln^2 e)
       const double zeta = -std::log(e) / std::sqrt(M_PI * M_PI + std::log(e) * std::log(e));

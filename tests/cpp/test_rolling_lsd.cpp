@@ -18,8 +18,8 @@ namespace {
 using lsdsim::Sphere;
 
 const double kG = 9.81;
-const double kKn = 1e5;     // N/m
-const double kE = 0.5;      // normal restitution (sets all default damping ratios)
+const double kKn = 1e5;  // N/m
+const double kE = 0.5;   // normal restitution (sets all default damping ratios)
 
 lsdsim::Law full_law(double mu_s, double mu_r, double mu_tw)
 {
@@ -44,8 +44,8 @@ lsdsim::SphereOnWall sphere_on_plane(const lsdsim::Law &law)
 // One step of the rolling/twisting kernel for a contact with R* = 1 mm, sqrt(J) = 1e-5, F_n = 1 N,
 // rotation rate w (rolling part along x, twisting part along the normal z).
 struct TorqueStep {
-  double th[3] = {1e-4, -2e-4, 0.0};   // rolling history before the step
-  double tw = 3e-4;                     // twisting history before the step
+  double th[3] = {1e-4, -2e-4, 0.0};  // rolling history before the step
+  double tw = 3e-4;                   // twisting history before the step
   double M[3] = {1, 1, 1};
 };
 
@@ -69,13 +69,15 @@ TEST(RollingLSD, ZeroFrictionGivesNoTorqueAndLeavesTheHistoriesAlone)
   }
   EXPECT_EQ(off.tw, before.tw);
   // rolling off: no torque across the normal, rolling history untouched
-  const TorqueStep twist = torque_step(wetdem::RollingLSD::make(kKn, 0.0, 2.25, 0.2, 0.1, 2.25, 0.2));
+  const TorqueStep twist =
+      torque_step(wetdem::RollingLSD::make(kKn, 0.0, 2.25, 0.2, 0.1, 2.25, 0.2));
   EXPECT_EQ(twist.M[0], 0.0);
   EXPECT_EQ(twist.M[1], 0.0);
   EXPECT_NE(twist.M[2], 0.0);
   for (int k = 0; k < 3; ++k) EXPECT_EQ(twist.th[k], before.th[k]) << k;
   // twisting off: no torque along the normal, twisting history untouched
-  const TorqueStep roll = torque_step(wetdem::RollingLSD::make(kKn, 0.1, 2.25, 0.2, 0.0, 2.25, 0.2));
+  const TorqueStep roll =
+      torque_step(wetdem::RollingLSD::make(kKn, 0.1, 2.25, 0.2, 0.0, 2.25, 0.2));
   EXPECT_EQ(roll.M[2], 0.0);
   EXPECT_NE(roll.M[0], 0.0);
   EXPECT_EQ(roll.tw, before.tw);
@@ -98,7 +100,7 @@ TEST(RollingLSD, RollingSphereDeceleratesAtTheCapRateAndStops)
   const double mu_r = 0.05, v0 = 0.05;
   auto sim = sphere_on_plane(full_law(0.5, mu_r, 0.0));
   sim.s.v[0] = v0;
-  sim.s.w[1] = v0 / (sim.s.R - 0.5 * sim.s.m * kG / kKn);   // rolling without slip
+  sim.s.w[1] = v0 / (sim.s.R - 0.5 * sim.s.m * kG / kKn);  // rolling without slip
   sim.init();
   const double a_expected = 5.0 / 7.0 * mu_r * kG;
   const double t_stop = v0 / a_expected;
@@ -108,8 +110,14 @@ TEST(RollingLSD, RollingSphereDeceleratesAtTheCapRateAndStops)
   while (t < 1.3 * t_stop) {
     sim.step();
     t += sim.dt;
-    if (!got1 && t >= t1) { v1 = sim.s.v[0]; got1 = true; }
-    if (!got2 && t >= t2) { v2 = sim.s.v[0]; got2 = true; }
+    if (!got1 && t >= t1) {
+      v1 = sim.s.v[0];
+      got1 = true;
+    }
+    if (!got2 && t >= t2) {
+      v2 = sim.s.v[0];
+      got2 = true;
+    }
   }
   const double a_measured = (v1 - v2) / (t2 - t1);
   EXPECT_NEAR(a_measured, a_expected, 0.01 * a_expected);
@@ -152,7 +160,10 @@ InclineRun incline(double alpha, double mu_r)
   double v_a = 0, v_b = 0;
   for (long it = 1; it <= n2; ++it) {
     sim.step();
-    if (it == n1) { r.x_early = sim.s.x[0]; v_a = sim.s.v[0]; }
+    if (it == n1) {
+      r.x_early = sim.s.x[0];
+      v_a = sim.s.v[0];
+    }
   }
   r.x_late = sim.s.x[0];
   v_b = sim.s.v[0];
@@ -187,7 +198,7 @@ TEST(RollingLSD, SphereReleasedUnderALoadBelowTheSlipLimitsComesToRestAndDoesNot
   sim.s.x[2] = sim.s.R;
   sim.init();
   const double delta_s = sim.s.m * kG * std::cos(alpha) / kKn;
-  for (long it = 0; it < 300000; ++it) sim.step();   // ~400 decay times of the slowest mode
+  for (long it = 0; it < 300000; ++it) sim.step();  // ~400 decay times of the slowest mode
   EXPECT_NEAR(sim.s.x[2], sim.s.R - delta_s, 1e-3 * delta_s);
   const double x0[3] = {sim.s.x[0], sim.s.x[1], sim.s.x[2]};
   for (long it = 0; it < 1000000; ++it) sim.step();
@@ -224,12 +235,15 @@ TEST(RollingLSD, SmallPileDoesNotCreep)
     }
   };
   auto step = [&]() {
-    for (auto &b : s) { lsdsim::half_kick(b, dt); lsdsim::drift(b, dt); }
+    for (auto &b : s) {
+      lsdsim::half_kick(b, dt);
+      lsdsim::drift(b, dt);
+    }
     forces();
     for (auto &b : s) lsdsim::half_kick(b, dt);
   };
   forces();
-  for (long it = 0; it < 200000; ++it) step();   // settle
+  for (long it = 0; it < 200000; ++it) step();  // settle
   std::vector<Sphere> ref = s;
   for (long it = 0; it < 1000000; ++it) step();
   for (int i = 0; i < 4; ++i)
@@ -249,10 +263,17 @@ TEST(RollingLSD, ObliqueCollisionDissipatesAndKeepsEveryElementBelowItsCap)
   const double mu_s = 0.35, mu = 0.05;
   const lsdsim::Law law = full_law(mu_s, mu, mu);
   Sphere a = Sphere::make(1e-3, 2500.0), b = Sphere::make(2e-3, 2500.0);
-  a.x[0] = -3.2e-3; a.x[1] = 1.1e-3; a.x[2] = 0.2e-3;
-  a.v[0] = 0.4; a.v[1] = -0.05;
-  a.w[0] = 30.0; a.w[1] = -20.0; a.w[2] = 50.0;
-  b.v[0] = -0.1; b.w[2] = -15.0; b.w[1] = 10.0;
+  a.x[0] = -3.2e-3;
+  a.x[1] = 1.1e-3;
+  a.x[2] = 0.2e-3;
+  a.v[0] = 0.4;
+  a.v[1] = -0.05;
+  a.w[0] = 30.0;
+  a.w[1] = -20.0;
+  a.w[2] = 50.0;
+  b.v[0] = -0.1;
+  b.w[2] = -15.0;
+  b.w[1] = 10.0;
   const double g[3] = {0, 0, 0};
   const double dt = M_PI * std::sqrt(a.m / kKn) / 200.0;
   lsdsim::History h;
@@ -278,10 +299,13 @@ TEST(RollingLSD, ObliqueCollisionDissipatesAndKeepsEveryElementBelowItsCap)
   long touching_steps = 0;
   int slid = 0;
   for (long it = 0; it < 20000; ++it) {
-    lsdsim::half_kick(a, dt); lsdsim::half_kick(b, dt);
-    lsdsim::drift(a, dt); lsdsim::drift(b, dt);
+    lsdsim::half_kick(a, dt);
+    lsdsim::half_kick(b, dt);
+    lsdsim::drift(a, dt);
+    lsdsim::drift(b, dt);
     forces();
-    lsdsim::half_kick(a, dt); lsdsim::half_kick(b, dt);
+    lsdsim::half_kick(a, dt);
+    lsdsim::half_kick(b, dt);
     E_max = std::max(E_max, energy());
     if (!c.touching) continue;
     ++touching_steps;
@@ -299,8 +323,8 @@ TEST(RollingLSD, ObliqueCollisionDissipatesAndKeepsEveryElementBelowItsCap)
     J_n += Fn * dt;
     for (int k = 0; k < 3; ++k) J_t[k] += c.Ft[k] * dt;
   }
-  EXPECT_GT(touching_steps, 100);   // the spheres did collide
-  EXPECT_NE(slid, 0);               // and at least one slider was active
+  EXPECT_GT(touching_steps, 100);  // the spheres did collide
+  EXPECT_NE(slid, 0);              // and at least one slider was active
   EXPECT_LE(std::sqrt(lsdsim::dot3(J_t, J_t)), mu_s * J_n);
   // velocity Verlet's energy error of the undamped part is O((omega dt)^2) ~ 2.5e-4 of the
   // contact's energy; the dampers and sliders remove far more

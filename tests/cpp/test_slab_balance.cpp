@@ -23,7 +23,7 @@ namespace {
 std::vector<double> hist_of(int nbins, double (*w)(double))
 {
   std::vector<double> h(nbins);
-  for (int i = 0; i < nbins; ++i) h[i] = w((i + 0.5) / nbins) / nbins;   // midpoint rule
+  for (int i = 0; i < nbins; ++i) h[i] = w((i + 0.5) / nbins) / nbins;  // midpoint rule
   return h;
 }
 
@@ -59,7 +59,7 @@ TEST(SlabBalance, MatchesParticleCountOfABidisperseBed)
   // particles of weight 1 + neighbour-like counts, clustered on the left as in the paper's start
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> u(0.0, 1.0);
-  std::vector<std::pair<double, double>> p;   // (position, weight)
+  std::vector<std::pair<double, double>> p;  // (position, weight)
   for (int i = 0; i < 8000; ++i) p.push_back({0.45 * u(rng), 1.0 + 10.0 * u(rng)});
   for (int i = 0; i < 1000; ++i) p.push_back({0.45 + 0.4 * u(rng), 1.0 + 6.0 * u(rng)});
   const int nbins = 2000;
@@ -71,7 +71,7 @@ TEST(SlabBalance, MatchesParticleCountOfABidisperseBed)
 
   for (int P : {2, 3, 8}) {
     const std::vector<double> c = equal_weight_cuts(h, P);
-    std::vector<double> w(P, 0.0);   // brute force: each particle into its slab
+    std::vector<double> w(P, 0.0);  // brute force: each particle into its slab
     for (const auto &q : p)
       w[std::upper_bound(c.begin() + 1, c.end() - 1, q.first) - (c.begin() + 1)] += q.second;
     double total = 0.0, mx = 0.0;
@@ -90,7 +90,7 @@ TEST(SlabBalance, MatchesParticleCountOfABidisperseBed)
 TEST(SlabBalance, ConstraintsMinimumWidthAndNeighbourOnlyMoves)
 {
   std::vector<double> h(100, 0.0);
-  h[2] = 1.0;   // all the load in one bin near the left end
+  h[2] = 1.0;  // all the load in one bin near the left end
   const std::vector<double> c = equal_weight_cuts(h, 4, 0.1);
   for (int k = 0; k < 4; ++k) EXPECT_GE(c[k + 1] - c[k], 0.1 - 1e-12) << k;
   EXPECT_DOUBLE_EQ(c.front(), 0.0);
@@ -105,7 +105,7 @@ TEST(SlabBalance, ConstraintsMinimumWidthAndNeighbourOnlyMoves)
     EXPECT_LE(m[k], old[k + 1] + 1e-12);
     EXPECT_GE(m[k], m[k - 1]);
   }
-  EXPECT_NEAR(m[3], 0.5, 1e-12);   // wanted ~0.03, held at the old neighbour
+  EXPECT_NEAR(m[3], 0.5, 1e-12);  // wanted ~0.03, held at the old neighbour
 
   // an empty histogram keeps equal slabs
   const std::vector<double> e = equal_weight_cuts(std::vector<double>(50, 0.0), 3);

@@ -70,14 +70,14 @@ TEST(TangentialLSD, ContactStampTellsContinuingFromNewContacts)
 {
   using wetdem::lsd::contact_continues;
   using wetdem::lsd::contact_stamp;
-  EXPECT_FALSE(contact_continues(0.0, 0.0));                // zeroed history at the setup step
-  EXPECT_FALSE(contact_continues(0.0, 1.0));                // zeroed history at step 1
-  EXPECT_TRUE(contact_continues(contact_stamp(10.0), 11.0));   // written at step 10, now 11
-  EXPECT_TRUE(contact_continues(contact_stamp(11.0), 11.0));   // written already at step 11
-  EXPECT_FALSE(contact_continues(contact_stamp(9.0), 11.0));   // missed step 10
-  EXPECT_FALSE(contact_continues(contact_stamp(5.0), 1000.0)); // broke long ago
-  EXPECT_FALSE(contact_continues(contact_stamp(1000.0), 5.0)); // after reset_timestep
-  EXPECT_TRUE(contact_continues(contact_stamp(0.0), 1.0));     // written at the setup step 0
+  EXPECT_FALSE(contact_continues(0.0, 0.0));                    // zeroed history at the setup step
+  EXPECT_FALSE(contact_continues(0.0, 1.0));                    // zeroed history at step 1
+  EXPECT_TRUE(contact_continues(contact_stamp(10.0), 11.0));    // written at step 10, now 11
+  EXPECT_TRUE(contact_continues(contact_stamp(11.0), 11.0));    // written already at step 11
+  EXPECT_FALSE(contact_continues(contact_stamp(9.0), 11.0));    // missed step 10
+  EXPECT_FALSE(contact_continues(contact_stamp(5.0), 1000.0));  // broke long ago
+  EXPECT_FALSE(contact_continues(contact_stamp(1000.0), 5.0));  // after reset_timestep
+  EXPECT_TRUE(contact_continues(contact_stamp(0.0), 1.0));      // written at the setup step 0
 }
 
 TEST(TangentialLSD, FrictionZeroGivesNoForceAndLeavesTheSpringAlone)
@@ -115,8 +115,8 @@ TEST(TangentialLSD, SlidingSphereStartsRollingAtTheAnalyticTimeAndSpeed)
   const double kn = 1e5, mu = 0.3, g = 9.81, v0 = 0.1;
   sim.s = lsdsim::Sphere::make(1e-3, 2500.0);
   sim.law.normal = wetdem::NormalLSD::from_restitution(kn, 0.5);
-  sim.law.tangential = wetdem::TangentialLSD::make(2.0 / 7.0 * kn, mu,
-                                                   wetdem::damping_ratio_from_restitution(0.5));
+  sim.law.tangential =
+      wetdem::TangentialLSD::make(2.0 / 7.0 * kn, mu, wetdem::damping_ratio_from_restitution(0.5));
   const double tc = M_PI * std::sqrt(sim.s.m / kn);
   sim.dt = tc / 50.0;
   sim.settle_position();
@@ -130,7 +130,7 @@ TEST(TangentialLSD, SlidingSphereStartsRollingAtTheAnalyticTimeAndSpeed)
     sim.step();
     t += sim.dt;
     const double c = sim.s.R - 0.5 * sim.last.delta;
-    const double slip = sim.s.v[0] - c * sim.s.w[1];   // contact-point velocity along x
+    const double slip = sim.s.v[0] - c * sim.s.w[1];  // contact-point velocity along x
     if (t_cross < 0.0 && slip <= 0.0) {
       const double f = slip_prev / (slip_prev - slip);
       t_cross = t - sim.dt + f * sim.dt;

@@ -7,7 +7,9 @@
 #ifndef WETDEM_CHECK_TIMESTEP_DEFAULT_H
 #define WETDEM_CHECK_TIMESTEP_DEFAULT_H
 
-namespace LAMMPS_NS { class LAMMPS; }
+namespace LAMMPS_NS {
+class LAMMPS;
+}
 
 namespace wetdem_liggghts {
 void ensure_check_timestep_lsd(LAMMPS_NS::LAMMPS *lmp);

@@ -73,11 +73,13 @@ inline ScalarProperty *createLiquidContentLB(PropertyRegistry &registry, const c
 {
   return MODEL_PARAMS::createScalarProperty(registry, "liquidContent", caller);
 }
-inline ScalarProperty *createMinSeparationDistanceLB(PropertyRegistry &registry, const char *caller, bool)
+inline ScalarProperty *createMinSeparationDistanceLB(PropertyRegistry &registry, const char *caller,
+                                                     bool)
 {
   return MODEL_PARAMS::createScalarProperty(registry, "minSeparationDistance", caller);
 }
-inline ScalarProperty *createLiquidBridgeVolumeLB(PropertyRegistry &registry, const char *caller, bool)
+inline ScalarProperty *createLiquidBridgeVolumeLB(PropertyRegistry &registry, const char *caller,
+                                                  bool)
 {
   return MODEL_PARAMS::createScalarProperty(registry, "liquidBridgeVolume", caller);
 }
@@ -90,7 +92,20 @@ namespace ContactModels {
 template<>
 class CohesionModel<COHESION_LIQUID_BRIDGE> : public CohesionModelBase
 {
-  enum { H_STATE, H_BETA, H_SLOPE, H_VOLUME, H_DRUPT, H_FSTATIC, H_FVISC, H_STEP, H_GAP, H_RHO2, H_INVM, H_N };
+  enum {
+    H_STATE,
+    H_BETA,
+    H_SLOPE,
+    H_VOLUME,
+    H_DRUPT,
+    H_FSTATIC,
+    H_FVISC,
+    H_STEP,
+    H_GAP,
+    H_RHO2,
+    H_INVM,
+    H_N
+  };
 
   struct TypePair {
     double theta, cos_t, sin_t;
@@ -98,24 +113,31 @@ class CohesionModel<COHESION_LIQUID_BRIDGE> : public CohesionModelBase
 
 public:
   CohesionModel(LAMMPS *lmp, IContactHistorySetup *hsetup, class ContactModelBase *cmb)
-    : CohesionModelBase(lmp, hsetup, cmb),
-      is_wall_(cmb->is_wall()), volume_fixed_(false), ntypes_(0), gamma_(0.0), mu_(0.0),
-      dmin_(0.0), content_(0.0), volume_(0.0), range_factor_(1.0), count_(NULL), last_(NULL),
-      counted_passes_(0), off_(false),
-      pass_step_(0), pass_count_all_j_(false), pass_nlocal_(0), pass_dt_(0.0)
+    : CohesionModelBase(lmp, hsetup, cmb), is_wall_(cmb->is_wall()), volume_fixed_(false),
+      ntypes_(0), gamma_(0.0), mu_(0.0), dmin_(0.0), content_(0.0), volume_(0.0),
+      range_factor_(1.0), count_(NULL), last_(NULL), counted_passes_(0), off_(false), pass_step_(0),
+      pass_count_all_j_(false), pass_nlocal_(0), pass_dt_(0.0)
   {
-    static const char *names[H_N] = {"lb_state", "lb_beta", "lb_slope", "lb_volume", "lb_drupt",
-                                     "lb_fstatic", "lb_fviscous", "lb_step", "lb_gap", "lb_rho2", "lb_invmass"};
+    static const char *names[H_N] = {"lb_state", "lb_beta",    "lb_slope",    "lb_volume",
+                                     "lb_drupt", "lb_fstatic", "lb_fviscous", "lb_step",
+                                     "lb_gap",   "lb_rho2",    "lb_invmass"};
     for (int k = 0; k < H_N; ++k) {
       const int o = hsetup->add_history_value(names[k], "0");
       if (k == 0) h0_ = o;
     }
     // the per-particle bridge count exists from the pair_style command on, so that computes and
     // dumps defined before the first run can use it (f_liquidBridgeCount)
-    if (!is_wall_ && !modify->find_fix_property("liquidBridgeCount", "property/atom", "scalar", 0, 0,
-                                                "cohesion liquid_bridge", false)) {
-      const char *args[9] = {"liquidBridgeCount", "all", "property/atom", "liquidBridgeCount",
-                             "scalar", "no", "no", "yes", "0."};
+    if (!is_wall_ && !modify->find_fix_property("liquidBridgeCount", "property/atom", "scalar", 0,
+                                                0, "cohesion liquid_bridge", false)) {
+      const char *args[9] = {"liquidBridgeCount",
+                             "all",
+                             "property/atom",
+                             "liquidBridgeCount",
+                             "scalar",
+                             "no",
+                             "no",
+                             "yes",
+                             "0."};
       modify->add_fix(9, const_cast<char **>(args));
     }
   }
@@ -147,32 +169,41 @@ public:
       registry.registerProperty("liquidContent", &createLiquidContentLB);
       registry.connect("liquidContent", content_, caller);
     }
-    if (force->cg_active())
-      error->cg(FLERR, caller);
+    if (force->cg_active()) error->cg(FLERR, caller);
 
     char msg[512];
     if (!(gamma_ >= 0.0)) {
-      snprintf(msg, sizeof msg, "%s: surfaceTension (fix property/global, N/m) must be >= 0, got %g", caller, gamma_);
+      snprintf(msg, sizeof msg,
+               "%s: surfaceTension (fix property/global, N/m) must be >= 0, got %g", caller,
+               gamma_);
       error->all(FLERR, msg);
     }
     if (!(mu_ >= 0.0)) {
-      snprintf(msg, sizeof msg, "%s: fluidViscosity (fix property/global, Pa s) must be >= 0, got %g", caller, mu_);
+      snprintf(msg, sizeof msg,
+               "%s: fluidViscosity (fix property/global, Pa s) must be >= 0, got %g", caller, mu_);
       error->all(FLERR, msg);
     }
     if (!(dmin_ > 0.0)) {
-      snprintf(msg, sizeof msg, "%s: minSeparationDistance (fix property/global, absolute length in m, "
-               "the paper's value 1e-5) must be > 0, got %g", caller, dmin_);
+      snprintf(msg, sizeof msg,
+               "%s: minSeparationDistance (fix property/global, absolute length in m, "
+               "the paper's value 1e-5) must be > 0, got %g",
+               caller, dmin_);
       error->all(FLERR, msg);
     }
     if (volume_fixed_ && !(volume_ > 0.0)) {
-      snprintf(msg, sizeof msg, "%s: liquidBridgeVolume (fix property/global, m^3) must be > 0 with "
-               "volume_fixed on, got %g", caller, volume_);
+      snprintf(msg, sizeof msg,
+               "%s: liquidBridgeVolume (fix property/global, m^3) must be > 0 with "
+               "volume_fixed on, got %g",
+               caller, volume_);
       error->all(FLERR, msg);
     }
     if (!volume_fixed_ && !(content_ >= 0.0 && content_ <= 0.2)) {
-      snprintf(msg, sizeof msg, "%s: liquidContent (fix property/global, liquid volume / solid volume, a "
-               "fraction: 0.03 = 3 %%) must be in [0, 0.2], got %g; above ~0.2 the liquid is no longer in "
-               "pendular bridges (funicular regime) and this model does not apply", caller, content_);
+      snprintf(
+          msg, sizeof msg,
+          "%s: liquidContent (fix property/global, liquid volume / solid volume, a "
+          "fraction: 0.03 = 3 %%) must be in [0, 0.2], got %g; above ~0.2 the liquid is no longer in "
+          "pendular bridges (funicular regime) and this model does not apply",
+          caller, content_);
       error->all(FLERR, msg);
     }
 
@@ -181,10 +212,12 @@ public:
     double theta_max = 0.0;
     for (int i = 1; i <= ntypes_; ++i) {
       if (!(theta[i] >= 0.0 && theta[i] < 0.5 * wetdem::liquid_bridge::kPi)) {
-        snprintf(msg, sizeof msg, "%s: contactAngle of atom type %d is %g deg; allowed 0 <= theta < 90 deg. "
-                 "theta >= 90 deg is a non-wetting liquid: its bridge has positive Laplace pressure and "
-                 "pushes the particles apart -- not a pendular cohesion, refused", caller, i,
-                 theta[i] * 180.0 / wetdem::liquid_bridge::kPi);
+        snprintf(
+            msg, sizeof msg,
+            "%s: contactAngle of atom type %d is %g deg; allowed 0 <= theta < 90 deg. "
+            "theta >= 90 deg is a non-wetting liquid: its bridge has positive Laplace pressure and "
+            "pushes the particles apart -- not a pendular cohesion, refused",
+            caller, i, theta[i] * 180.0 / wetdem::liquid_bridge::kPi);
         error->all(FLERR, msg);
       }
     }
@@ -214,11 +247,13 @@ public:
     // interaction range: (cdf - 1) * (r_i + r_j) >= D_rupt for pairs, (cdf - 1) * r_i for walls,
     // with a 10 % margin so that rupture is always seen inside the range
     const double lian = 1.0 + 0.5 * theta_max;
-    double need = 0.0;   // max D_rupt / (r_i + r_j) (pair) or D_rupt / r_i (wall)
+    double need = 0.0;  // max D_rupt / (r_i + r_j) (pair) or D_rupt / r_i (wall)
     if (volume_fixed_) {
       if (!have_atoms) {
-        snprintf(msg, sizeof msg, "%s: volume_fixed on needs the particles to exist before the first run "
-                 "(the neighbour range is D_rupt relative to the smallest radius)", caller);
+        snprintf(msg, sizeof msg,
+                 "%s: volume_fixed on needs the particles to exist before the first run "
+                 "(the neighbour range is D_rupt relative to the smallest radius)",
+                 caller);
         error->all(FLERR, msg);
       }
       need = lian * std::cbrt(volume_) / (is_wall_ ? rmin : 2.0 * rmin);
@@ -237,15 +272,15 @@ public:
     range_factor_ = off_ ? 1.0 : 1.0 + 1.1 * need;
     // a wall's range is registered apart (cmake/patches/0004): the sphere-plane rupture
     // distance, ~0.43 r, would otherwise widen every particle-pair neighbour list
-    if (is_wall_)
-      neighbor->register_wall_contact_dist_factor(range_factor_);
-    else
-      neighbor->register_contact_dist_factor(range_factor_);
+    if (is_wall_) neighbor->register_wall_contact_dist_factor(range_factor_);
+    else neighbor->register_contact_dist_factor(range_factor_);
 
     if (comm->me == 0) {
-      snprintf(msg, sizeof msg, "%s (%s): gamma %g N/m, mu %g Pa s, d_min %g m, %s; contact distance "
-               "factor %.4f (largest D_rupt/%s = %.4f)\n", caller, is_wall_ ? "wall" : "pair", gamma_, mu_,
-               dmin_, volume_fixed_ ? "fixed bridge volume" : "Shi & McCarthy volume split", range_factor_,
+      snprintf(msg, sizeof msg,
+               "%s (%s): gamma %g N/m, mu %g Pa s, d_min %g m, %s; contact distance "
+               "factor %.4f (largest D_rupt/%s = %.4f)\n",
+               caller, is_wall_ ? "wall" : "pair", gamma_, mu_, dmin_,
+               volume_fixed_ ? "fixed bridge volume" : "Shi & McCarthy volume split", range_factor_,
                is_wall_ ? "r_i" : "(r_i + r_j)", need);
       if (screen) fputs(msg, screen);
       if (logfile) fputs(msg, logfile);
@@ -259,10 +294,17 @@ public:
     // the count of the previous force evaluation, sent to ghost atoms: n of the implicit force.
     // Created here (init, atoms read) so that a restart file restores it: the first step after
     // read_restart then uses the n it would have used without the restart
-    if (!is_wall_ && !modify->find_fix_property("liquidBridgeCountLast", "property/atom", "scalar", 0, 0,
-                                                caller, false)) {
-      const char *args[9] = {"liquidBridgeCountLast", "all", "property/atom", "liquidBridgeCountLast",
-                             "scalar", "yes", "yes", "no", "0."};
+    if (!is_wall_ && !modify->find_fix_property("liquidBridgeCountLast", "property/atom", "scalar",
+                                                0, 0, caller, false)) {
+      const char *args[9] = {"liquidBridgeCountLast",
+                             "all",
+                             "property/atom",
+                             "liquidBridgeCountLast",
+                             "scalar",
+                             "yes",
+                             "yes",
+                             "no",
+                             "0."};
       modify->add_fix(9, const_cast<char **>(args));
     }
     last_ = static_cast<FixPropertyAtom *>(modify->find_fix_property(
@@ -297,8 +339,7 @@ public:
 
   void endPass(SurfacesIntersectData &sidata, ForceData &, ForceData &)
   {
-    if (count_ && sidata.computeflag && force->newton_pair)
-      count_->do_reverse_comm();
+    if (count_ && sidata.computeflag && force->newton_pair) count_->do_reverse_comm();
     if (sidata.computeflag && !off_ && counted_passes_ < 2) ++counted_passes_;
   }
 
@@ -333,7 +374,8 @@ public:
       return;
     }
     const double rinv = 1.0 / r;
-    const double enx = scdata.delta[0] * rinv, eny = scdata.delta[1] * rinv, enz = scdata.delta[2] * rinv;
+    const double enx = scdata.delta[0] * rinv, eny = scdata.delta[1] * rinv,
+                 enz = scdata.delta[2] * rinv;
     const double *vi = scdata.v_i, *vj = scdata.v_j;
     const double vn = (vi[0] - vj[0]) * enx + (vi[1] - vj[1]) * eny + (vi[2] - vj[2]) * enz;
     apply(scdata, h, scdata.radi, radj, d, vn, enx, eny, enz, i_forces, j_forces);
@@ -343,10 +385,7 @@ public:
 private:
   bigint step_now() const { return is_wall_ ? update->ntimestep : pass_step_; }
 
-  bool stale(const double *h) const
-  {
-    return step_now() - static_cast<bigint>(h[H_STEP]) > 1;
-  }
+  bool stale(const double *h) const { return step_now() - static_cast<bigint>(h[H_STEP]) > 1; }
 
   void brk(double *h) const
   {
@@ -369,9 +408,12 @@ private:
     const double range = (range_factor_ - 1.0) * (wall ? radi : radi + radj);
     if (D > range) {
       char msg[400];
-      snprintf(msg, sizeof msg, "cohesion liquid_bridge: a new bridge has rupture distance %g m beyond the "
-               "interaction range %g m set at the start of the run (particle radius %g m smaller than any "
-               "present then?); rupture would not be seen", D, range, radi);
+      snprintf(
+          msg, sizeof msg,
+          "cohesion liquid_bridge: a new bridge has rupture distance %g m beyond the "
+          "interaction range %g m set at the start of the run (particle radius %g m smaller than any "
+          "present then?); rupture would not be seen",
+          D, range, radi);
       error->one(FLERR, msg);
     }
     h[H_STATE] = 1.0;
@@ -382,13 +424,16 @@ private:
   }
 
   template<class Data>
-  __attribute__((always_inline)) inline void apply(Data &data, double *h, double radi, double radj, double d, double vn,
-                    double enx, double eny, double enz, ForceData &i_forces, ForceData &j_forces)
+  __attribute__((always_inline)) inline void apply(Data &data, double *h, double radi, double radj,
+                                                   double d, double vn, double enx, double eny,
+                                                   double enz, ForceData &i_forces,
+                                                   ForceData &j_forces)
   {
     const bool wall = data.is_wall;
-    const double r1 = wall ? radi : (radi < radj ? radi : radj);   // kernel: sphere 1 = smaller
-    const double r2 = wall ? 0.0 : (radi < radj ? radj : radi);     // 0 = plane
-    const int ti = table_index_.empty() ? -1 : table_index_[data.itype * (ntypes_ + 1) + data.jtype];
+    const double r1 = wall ? radi : (radi < radj ? radi : radj);  // kernel: sphere 1 = smaller
+    const double r2 = wall ? 0.0 : (radi < radj ? radj : radi);   // 0 = plane
+    const int ti =
+        table_index_.empty() ? -1 : table_index_[data.itype * (ntypes_ + 1) + data.jtype];
     double fs, rho2, inv2R;
     if (ti >= 0 && tables_[ti].r1 == r1 && tables_[ti].r2 == r2) {
       // the per-type-pair table of this pair of radii (built at setup)
@@ -408,9 +453,13 @@ private:
       wetdem::liquid_bridge::BridgeParams p;
       p.r1 = r1;
       p.r2 = r2;
-      p.k2 = wall ? 0.0 : 1.0 / r2;     // sphere-plane limit k2 = 0
-      p.theta = c.theta; p.cos_t = c.cos_t; p.sin_t = c.sin_t;
-      p.gamma = gamma_; p.mu = mu_; p.d_min = dmin_;
+      p.k2 = wall ? 0.0 : 1.0 / r2;  // sphere-plane limit k2 = 0
+      p.theta = c.theta;
+      p.cos_t = c.cos_t;
+      p.sin_t = c.sin_t;
+      p.gamma = gamma_;
+      p.mu = mu_;
+      p.d_min = dmin_;
       inv2R = wetdem::liquid_bridge::half_inverse_reduced_radius(p.r1, p.k2);
       if (d == h[H_GAP]) {
         fs = h[H_FSTATIC];
@@ -431,9 +480,10 @@ private:
     // implicit viscous force: g = n dt / m*, n = larger previous bridge count of i and j
     const double *last = last_ ? last_->vector_atom : NULL;
     const double g = wetdem::liquid_bridge::implicit_compliance(
-        last ? last[data.i] : 1.0, last && !wall ? last[data.j] : 0.0, is_wall_ ? update->dt : pass_dt_,
-        h[H_INVM]);
-    const double fv = wetdem::liquid_bridge::viscous_force_implicit(mu_, dmin_, inv2R, rho2, d, vn, g);
+        last ? last[data.i] : 1.0, last && !wall ? last[data.j] : 0.0,
+        is_wall_ ? update->dt : pass_dt_, h[H_INVM]);
+    const double fv =
+        wetdem::liquid_bridge::viscous_force_implicit(mu_, dmin_, inv2R, rho2, d, vn, g);
     h[H_FVISC] = fv;
     h[H_STEP] = static_cast<double>(step_now());
     if (data.contact_flags) *data.contact_flags |= CONTACT_COHESION_MODEL;
@@ -455,7 +505,7 @@ private:
     }
   }
 
-  double pair_volume(double radi, double radj) const   // Shi & McCarthy, summed in a fixed order
+  double pair_volume(double radi, double radj) const  // Shi & McCarthy, summed in a fixed order
   {
     const double rs = radi < radj ? radi : radj, rl = radi < radj ? radj : radi;
     return wetdem::liquid_bridge::shi_mccarthy_share(rs, 1.0 / rl, content_) +
@@ -473,7 +523,8 @@ private:
     table_inv2R_.clear();
     table_index_.assign((ntypes_ + 1) * (ntypes_ + 1), -1);
     if (off_ || !have_atoms) return;
-    std::vector<double> rmin(ntypes_ + 1, 1e300), rmax(ntypes_ + 1, -1e300), gmin(ntypes_ + 1), gmax(ntypes_ + 1);
+    std::vector<double> rmin(ntypes_ + 1, 1e300), rmax(ntypes_ + 1, -1e300), gmin(ntypes_ + 1),
+        gmax(ntypes_ + 1);
     for (int k = 0; k < atom->nlocal; ++k) {
       const int t = atom->type[k];
       rmin[t] = std::min(rmin[t], atom->radius[k]);
@@ -493,17 +544,26 @@ private:
         wetdem::liquid_bridge::BridgeParams p;
         double V;
         if (is_wall_) {
-          p.r1 = gmin[i]; p.r2 = 0.0; p.k2 = 0.0;
-          V = volume_fixed_ ? volume_ : wetdem::liquid_bridge::shi_mccarthy_share(gmin[i], 0.0, content_);
+          p.r1 = gmin[i];
+          p.r2 = 0.0;
+          p.k2 = 0.0;
+          V = volume_fixed_ ? volume_
+                            : wetdem::liquid_bridge::shi_mccarthy_share(gmin[i], 0.0, content_);
         } else {
-          p.r1 = std::min(gmin[i], gmin[j]); p.r2 = std::max(gmin[i], gmin[j]); p.k2 = 1.0 / p.r2;
+          p.r1 = std::min(gmin[i], gmin[j]);
+          p.r2 = std::max(gmin[i], gmin[j]);
+          p.k2 = 1.0 / p.r2;
           V = volume_fixed_ ? volume_ : pair_volume(gmin[i], gmin[j]);
         }
-        p.theta = c.theta; p.cos_t = c.cos_t; p.sin_t = c.sin_t;
-        p.gamma = gamma_; p.mu = mu_; p.d_min = dmin_;
+        p.theta = c.theta;
+        p.cos_t = c.cos_t;
+        p.sin_t = c.sin_t;
+        p.gamma = gamma_;
+        p.mu = mu_;
+        p.d_min = dmin_;
         tables_.push_back(wetdem::liquid_bridge::BridgeTable());
-        if (!wetdem::liquid_bridge::build_table(p, V, wetdem::liquid_bridge::rupture_distance(c.theta, V),
-                                                tables_.back())) {
+        if (!wetdem::liquid_bridge::build_table(
+                p, V, wetdem::liquid_bridge::rupture_distance(c.theta, V), tables_.back())) {
           tables_.pop_back();
           ++n_rej;
           continue;
@@ -518,8 +578,10 @@ private:
     }
     if (comm->me == 0) {
       char msg[300];
-      snprintf(msg, sizeof msg, "%s (%s): %d per-type-pair force tables (%d rejected by their self-check); "
-               "other pairs are solved every step\n", caller, is_wall_ ? "wall" : "pair", n_built, n_rej);
+      snprintf(msg, sizeof msg,
+               "%s (%s): %d per-type-pair force tables (%d rejected by their self-check); "
+               "other pairs are solved every step\n",
+               caller, is_wall_ ? "wall" : "pair", n_built, n_rej);
       if (screen) fputs(msg, screen);
       if (logfile) fputs(msg, logfile);
     }
@@ -531,7 +593,8 @@ private:
   void report_viscous_stability(const char *caller, bool have_atoms)
   {
     if (off_ || mu_ == 0.0 || !have_atoms) return;
-    std::vector<double> rmin(ntypes_ + 1, 1e300), mmin(ntypes_ + 1, 1e300), rg(ntypes_ + 1), mg(ntypes_ + 1);
+    std::vector<double> rmin(ntypes_ + 1, 1e300), mmin(ntypes_ + 1, 1e300), rg(ntypes_ + 1),
+        mg(ntypes_ + 1);
     for (int k = 0; k < atom->nlocal; ++k) {
       const int t = atom->type[k];
       rmin[t] = std::min(rmin[t], atom->radius[k]);
@@ -550,14 +613,20 @@ private:
         const double ms = is_wall_ ? mg[i] : mg[i] * mg[j] / (mg[i] + mg[j]);
         const double x = wetdem::liquid_bridge::dashpot_number(
             wetdem::liquid_bridge::lubrication_dashpot(mu_, Rstar, dmin_), dt, ms);
-        if (x > worst) { worst = x; wi = i; wj = is_wall_ ? 0 : j; }
+        if (x > worst) {
+          worst = x;
+          wi = i;
+          wj = is_wall_ ? 0 : j;
+        }
         if (is_wall_) break;
       }
     }
     if (comm->me != 0) return;
     char msg[600];
-    snprintf(msg, sizeof msg, "%s viscous term: dashpot c = 6 pi mu R*^2/d_min gives c*dt/m* = %.3g "
-             "(types %d-%d%s); implicit, stable at any dt\n", caller, worst, wi, wj, is_wall_ ? " = wall" : "");
+    snprintf(msg, sizeof msg,
+             "%s viscous term: dashpot c = 6 pi mu R*^2/d_min gives c*dt/m* = %.3g "
+             "(types %d-%d%s); implicit, stable at any dt\n",
+             caller, worst, wi, wj, is_wall_ ? " = wall" : "");
     if (screen) fputs(msg, screen);
     if (logfile) fputs(msg, logfile);
   }
@@ -570,15 +639,15 @@ private:
   double range_factor_;
   std::vector<TypePair> coeff_;
   std::vector<wetdem::liquid_bridge::BridgeTable> tables_;
-  std::vector<int> table_index_;      // (ntypes+1)^2 -> index into tables_, -1: solve
-  bigint pass_step_;                  // values of the current pair pass (beginPass)
+  std::vector<int> table_index_;  // (ntypes+1)^2 -> index into tables_, -1: solve
+  bigint pass_step_;              // values of the current pair pass (beginPass)
   bool pass_count_all_j_;
   int pass_nlocal_;
   double pass_dt_;
-  std::vector<double> table_inv2R_;   // per table: (r1 + r2) / (2 r1 r2) of its radii [1/m]
+  std::vector<double> table_inv2R_;  // per table: (r1 + r2) / (2 r1 r2) of its radii [1/m]
   FixPropertyAtom *count_;
-  FixPropertyAtom *last_;             // liquidBridgeCountLast: counts of the previous evaluation
-  int counted_passes_;                // passes counted by this process (0, 1, 2 = 2 or more)
+  FixPropertyAtom *last_;  // liquidBridgeCountLast: counts of the previous evaluation
+  int counted_passes_;     // passes counted by this process (0, 1, 2 = 2 or more)
   bool off_;
 };
 

@@ -31,20 +31,19 @@ constexpr const char *kRollingLsdHistory = "lsd_roll_x";
 constexpr const char *kNormalLsdMarker = "lsd_normal_model";
 
 // positions inside the tangential block
-constexpr int kTangentialStampSlot = 3;    // lsd_xi_step: contact stamp (kernels/lsd_common.h)
-constexpr int kTangentialGammaTSlot = 4;   // lsd_gammat: gamma_t of the contact
-constexpr int kTangentialGammaNSlot = 5;   // lsd_gamman: gamma_n of the contact (model lsd)
+constexpr int kTangentialStampSlot = 3;   // lsd_xi_step: contact stamp (kernels/lsd_common.h)
+constexpr int kTangentialGammaTSlot = 4;  // lsd_gammat: gamma_t of the contact
+constexpr int kTangentialGammaNSlot = 5;  // lsd_gamman: gamma_n of the contact (model lsd)
 constexpr int kTangentialSlots = 6;
 // positions inside the rolling block
-constexpr int kRollingTwistSlot = 3;       // lsd_twist: twisting angle about the normal
-constexpr int kRollingReffSlot = 5;        // lsd_roll_reff, then lsd_roll_sqrtj, lsd_roll_invr2
+constexpr int kRollingTwistSlot = 3;  // lsd_twist: twisting angle about the normal
+constexpr int kRollingReffSlot = 5;   // lsd_roll_reff, then lsd_roll_sqrtj, lsd_roll_invr2
 constexpr int kRollingSlots = 8;
 
 // Stop unless model lsd, tangential lsd and rolling_friction lsd are all selected for this
 // pair style or wall. Call from connectToProperties (all models exist then).
 inline void require_lsd_elements(LAMMPS_NS::LAMMPS *lmp,
-                                 LIGGGHTS::ContactModels::ContactModelBase *c,
-                                 const char *keyword)
+                                 LIGGGHTS::ContactModels::ContactModelBase *c, const char *keyword)
 {
   const bool normal = c && c->get_history_offset(kNormalLsdMarker) >= 0;
   const bool tangential = c && c->get_history_offset(kTangentialLsdHistory) >= 0;

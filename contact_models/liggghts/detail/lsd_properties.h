@@ -77,10 +77,19 @@ inline void check_range(LAMMPS *lmp, const PairTable &t, const char *name, const
       bool ok = false;
       const char *range = "";
       switch (kind) {
-        case GreaterZero: ok = x > 0.0; range = "> 0"; break;
-        case AtLeastZero: ok = x >= 0.0; range = ">= 0"; break;
+        case GreaterZero:
+          ok = x > 0.0;
+          range = "> 0";
+          break;
+        case AtLeastZero:
+          ok = x >= 0.0;
+          range = ">= 0";
+          break;
         // (0.05, 1]: LIGGGHTS' own bound for coefficientRestitution
-        case RestitutionRange: ok = x > 0.05 && x <= 1.0; range = "in (0.05, 1]"; break;
+        case RestitutionRange:
+          ok = x > 0.05 && x <= 1.0;
+          range = "in (0.05, 1]";
+          break;
       }
       if (!ok) {
         char msg[300];
@@ -98,11 +107,11 @@ enum LsdElements { kLsdNormal = 1, kLsdTangential = 2, kLsdRolling = 4, kLsdAll 
 
 // One property of the lsd model. Exactly one of `required`, `optional` is set.
 struct LsdPropertySpec {
-  const char *name;       // fix property/global name
-  const char *keyword;    // the model keyword that reads it (in messages)
-  int elements;           // LsdElements that need it
+  const char *name;     // fix property/global name
+  const char *keyword;  // the model keyword that reads it (in messages)
+  int elements;         // LsdElements that need it
   RangeKind range;
-  bool stiffness;         // [force/length]: converted with force->nktv2p
+  bool stiffness;  // [force/length]: converted with force->nktv2p
   double wetdem::LsdPairProperties::*required;
   wetdem::OptionalValue wetdem::LsdPairProperties::*optional;
 };
@@ -150,10 +159,8 @@ inline std::vector<wetdem::LsdPairProperties> read_lsd_properties(LAMMPS *lmp,
       for (int j = 1; j <= n; ++j) {
         const double x = s.stiffness ? v(i, j) / lmp->force->nktv2p : v(i, j);
         wetdem::LsdPairProperties &p = table[i * (n + 1) + j];
-        if (s.required)
-          p.*s.required = x;
-        else
-          p.*s.optional = {true, x};
+        if (s.required) p.*s.required = x;
+        else p.*s.optional = {true, x};
       }
   }
   return table;

@@ -48,8 +48,7 @@ public:
     ntypes_ = registry.max_type();
     coeff_ = map_pairs<wetdem::NormalLSD>(read_lsd_properties(lmp, registry, kLsdNormal),
                                           wetdem::normal_coefficients);
-    if (force->cg_active())
-      error->cg(FLERR, "model lsd");
+    if (force->cg_active()) error->cg(FLERR, "model lsd");
     // the history block of tangential lsd (constructed after this model)
     const int t = cmodel_->get_history_offset(kTangentialLsdHistory);
     stamp_offset_ = t + kTangentialStampSlot;
@@ -59,14 +58,15 @@ public:
   inline double stressStrainExponent() { return 1.; }
 
   __attribute__((always_inline)) inline void surfacesIntersect(SurfacesIntersectData &sidata,
-                                                             ForceData &i_forces, ForceData &j_forces)
+                                                               ForceData &i_forces,
+                                                               ForceData &j_forces)
   {
-    if (sidata.contact_flags)
-      *sidata.contact_flags |= CONTACT_NORMAL_MODEL;
+    if (sidata.contact_flags) *sidata.contact_flags |= CONTACT_NORMAL_MODEL;
     const wetdem::NormalLSD &m = coeff_[sidata.itype * (ntypes_ + 1) + sidata.jtype];
     double *const hist = sidata.contact_history;
     double gamman;
-    if (wetdem::lsd::contact_continues(hist[stamp_offset_], static_cast<double>(update->ntimestep))) {
+    if (wetdem::lsd::contact_continues(hist[stamp_offset_],
+                                       static_cast<double>(update->ntimestep))) {
       gamman = hist[gamman_offset_];
     } else {
       gamman = m.gamma(sidata.meff);
@@ -77,7 +77,7 @@ public:
     sidata.Fn = Fn;
     sidata.kn = m.kn;
     sidata.gamman = gamman;
-    sidata.kt = 0.0;        // set by the tangential model
+    sidata.kt = 0.0;  // set by the tangential model
     sidata.gammat = 0.0;
 
     const double Fn_ = sidata.is_wall ? Fn * sidata.area_ratio : Fn;
@@ -93,8 +93,7 @@ public:
 
   void surfacesClose(SurfacesCloseData &scdata, ForceData &, ForceData &)
   {
-    if (scdata.contact_flags)
-      *scdata.contact_flags |= CONTACT_NORMAL_MODEL;
+    if (scdata.contact_flags) *scdata.contact_flags |= CONTACT_NORMAL_MODEL;
   }
 
   void beginPass(SurfacesIntersectData &, ForceData &, ForceData &) {}
@@ -102,11 +101,11 @@ public:
 
 private:
   int ntypes_;
-  bool is_wall_;   // pair style (false) or fix wall/gran (true)
+  bool is_wall_;  // pair style (false) or fix wall/gran (true)
   ContactModelBase *cmodel_;
-  int gamman_offset_;   // history: gamma_n of the contact (in tangential lsd's block)
-  int stamp_offset_;    // history: contact stamp of tangential lsd
-  std::vector<wetdem::NormalLSD> coeff_;   // (ntypes+1)^2, indexed [itype][jtype]
+  int gamman_offset_;  // history: gamma_n of the contact (in tangential lsd's block)
+  int stamp_offset_;   // history: contact stamp of tangential lsd
+  std::vector<wetdem::NormalLSD> coeff_;  // (ntypes+1)^2, indexed [itype][jtype]
 };
 
 }  // namespace ContactModels

@@ -42,11 +42,11 @@ public:
     history_offset_ = hsetup->add_history_value("lsd_roll_x", "1");
     hsetup->add_history_value("lsd_roll_y", "1");
     hsetup->add_history_value("lsd_roll_z", "1");
-    hsetup->add_history_value("lsd_twist", "0");     // (w_i - w_j).n is symmetric in i, j
-    hsetup->add_history_value("lsd_roll_step", "0");    // unused (kept: dump layout)
-    hsetup->add_history_value("lsd_roll_reff", "0");    // R*, fixed for a contact
-    hsetup->add_history_value("lsd_roll_sqrtj", "0");   // sqrt(J), fixed for a contact
-    hsetup->add_history_value("lsd_roll_invr2", "0");   // 1/R*^2, fixed for a contact
+    hsetup->add_history_value("lsd_twist", "0");       // (w_i - w_j).n is symmetric in i, j
+    hsetup->add_history_value("lsd_roll_step", "0");   // unused (kept: dump layout)
+    hsetup->add_history_value("lsd_roll_reff", "0");   // R*, fixed for a contact
+    hsetup->add_history_value("lsd_roll_sqrtj", "0");  // sqrt(J), fixed for a contact
+    hsetup->add_history_value("lsd_roll_invr2", "0");  // 1/R*^2, fixed for a contact
     if (c) c->add_history_offset(wetdem_liggghts::kRollingLsdHistory, history_offset_);
   }
 
@@ -63,8 +63,7 @@ public:
 
   inline void surfacesClose(SurfacesCloseData &scdata, ForceData &, ForceData &)
   {
-    if (scdata.contact_flags)
-      *scdata.contact_flags &= ~CONTACT_ROLLING_MODEL;
+    if (scdata.contact_flags) *scdata.contact_flags &= ~CONTACT_ROLLING_MODEL;
     if (!scdata.contact_history) return;
     double *const hist = &scdata.contact_history[history_offset_];
     hist[0] = hist[1] = hist[2] = hist[3] = 0.0;

@@ -50,7 +50,7 @@ public:
     hsetup->add_history_value("lsd_xi_z", "1");
     hsetup->add_history_value("lsd_xi_step", "0");
     hsetup->add_history_value("lsd_gammat", "0");
-    hsetup->add_history_value("lsd_gamman", "0");   // written and read by model lsd
+    hsetup->add_history_value("lsd_gamman", "0");  // written and read by model lsd
     // (the order above is the layout of detail/lsd_coupling.h)
     if (c) c->add_history_offset(wetdem_liggghts::kTangentialLsdHistory, history_offset_);
   }
@@ -80,28 +80,34 @@ public:
 
   // The elements that are on for this type pair (mu_s, mu_r, mu_tw > 0), chosen at compile time.
   __attribute__((always_inline)) inline void surfacesIntersect(const SurfacesIntersectData &sidata,
-                                                             ForceData &i_forces, ForceData &j_forces)
+                                                               ForceData &i_forces,
+                                                               ForceData &j_forces)
   {
     const int pair = sidata.itype * (ntypes_ + 1) + sidata.jtype;
     const wetdem::TangentialLSD &mt = coeff_[pair];
     const wetdem::RollingLSD &mr = roll_coeff_[pair];
     const bool roll = mr.rolling(), twist = mr.twisting();
     if (mt.active()) {
-      if (roll && twist) tangential_rolling_twisting<true, true, true>(sidata, mt, mr, i_forces, j_forces);
-      else if (roll) tangential_rolling_twisting<true, true, false>(sidata, mt, mr, i_forces, j_forces);
-      else if (twist) tangential_rolling_twisting<true, false, true>(sidata, mt, mr, i_forces, j_forces);
+      if (roll && twist)
+        tangential_rolling_twisting<true, true, true>(sidata, mt, mr, i_forces, j_forces);
+      else if (roll)
+        tangential_rolling_twisting<true, true, false>(sidata, mt, mr, i_forces, j_forces);
+      else if (twist)
+        tangential_rolling_twisting<true, false, true>(sidata, mt, mr, i_forces, j_forces);
       else tangential_rolling_twisting<true, false, false>(sidata, mt, mr, i_forces, j_forces);
     } else {
-      if (roll && twist) tangential_rolling_twisting<false, true, true>(sidata, mt, mr, i_forces, j_forces);
-      else if (roll) tangential_rolling_twisting<false, true, false>(sidata, mt, mr, i_forces, j_forces);
-      else if (twist) tangential_rolling_twisting<false, false, true>(sidata, mt, mr, i_forces, j_forces);
+      if (roll && twist)
+        tangential_rolling_twisting<false, true, true>(sidata, mt, mr, i_forces, j_forces);
+      else if (roll)
+        tangential_rolling_twisting<false, true, false>(sidata, mt, mr, i_forces, j_forces);
+      else if (twist)
+        tangential_rolling_twisting<false, false, true>(sidata, mt, mr, i_forces, j_forces);
     }
   }
 
   inline void surfacesClose(SurfacesCloseData &scdata, ForceData &, ForceData &)
   {
-    if (scdata.contact_flags)
-      *scdata.contact_flags &= ~CONTACT_TANGENTIAL_MODEL;
+    if (scdata.contact_flags) *scdata.contact_flags &= ~CONTACT_TANGENTIAL_MODEL;
     if (!scdata.contact_history) return;
     double *const hist = &scdata.contact_history[history_offset_];
     hist[0] = hist[1] = hist[2] = 0.0;
@@ -116,14 +122,13 @@ private:
   // values are written unconditionally, to the contact's history when LIGGGHTS asks for an
   // update and to a scratch block otherwise (no branches around the stores).
   template<bool kT, bool kRoll, bool kTwist>
-  __attribute__((always_inline)) inline void tangential_rolling_twisting(const SurfacesIntersectData &sidata,
-                                                    const wetdem::TangentialLSD &mt,
-                                                    const wetdem::RollingLSD &mr,
-                                                    ForceData &i_forces, ForceData &j_forces)
+  __attribute__((always_inline)) inline void tangential_rolling_twisting(
+      const SurfacesIntersectData &sidata, const wetdem::TangentialLSD &mt,
+      const wetdem::RollingLSD &mr, ForceData &i_forces, ForceData &j_forces)
   {
     if (sidata.contact_flags)
-      *sidata.contact_flags |= (kT ? CONTACT_TANGENTIAL_MODEL : 0) |
-                               (kRoll || kTwist ? CONTACT_ROLLING_MODEL : 0);
+      *sidata.contact_flags |=
+          (kT ? CONTACT_TANGENTIAL_MODEL : 0) | (kRoll || kTwist ? CONTACT_ROLLING_MODEL : 0);
 
     constexpr int kStamp = wetdem_liggghts::kTangentialStampSlot;
     constexpr int kGammaT = wetdem_liggghts::kTangentialGammaTSlot;
@@ -138,7 +143,7 @@ private:
     double *const orr = update_history ? hist + roll_offset_ : scratch_r;
     const double now = static_cast<double>(update->ntimestep);
     const double dt = update->dt;
-    const bool fresh = !wetdem::lsd::contact_continues(ht[kStamp], now);   // both elements
+    const bool fresh = !wetdem::lsd::contact_continues(ht[kStamp], now);  // both elements
     const double *const n = sidata.en;
     const bool wall = sidata.is_wall;
     ot[kStamp] = wetdem::lsd::contact_stamp(now);
@@ -171,10 +176,14 @@ private:
       const double *wi = sidata.omega_i;
       double w[3];
       if (wall) {
-        w[0] = wi[0]; w[1] = wi[1]; w[2] = wi[2];
+        w[0] = wi[0];
+        w[1] = wi[1];
+        w[2] = wi[2];
       } else {
         const double *wj = sidata.omega_j;
-        w[0] = wi[0] - wj[0]; w[1] = wi[1] - wj[1]; w[2] = wi[2] - wj[2];
+        w[0] = wi[0] - wj[0];
+        w[1] = wi[1] - wj[1];
+        w[2] = wi[2] - wj[2];
       }
       // rolling (kRoll) and twisting (kTwist) elements: kernels/rolling_lsd.h
       mr.step_on<kRoll, kTwist>(th, tw, n, w, Reff, invR2, sqrtJ, sidata.Fn, dt, M);
@@ -220,8 +229,8 @@ private:
   // Reff = R* [m], sqrtJ = sqrt(J) of the contact's rolling inertia (only when the elements are
   // damped), invR2 = 1/R*^2 (kernels/contact_geometry.h; a wall is j of infinite radius, mass).
   WETDEM_HOT_INLINE static void rolling_contact_constants(const SurfacesIntersectData &sidata,
-                                                          bool damped, double &Reff,
-                                                          double &sqrtJ, double &invR2)
+                                                          bool damped, double &Reff, double &sqrtJ,
+                                                          double &invR2)
   {
     const bool wall = sidata.is_wall;
     Reff = wall ? sidata.radi : wetdem::geometry::pair_effective_radius(sidata.radi, sidata.radj);
@@ -233,10 +242,10 @@ private:
 
   int history_offset_;
   int ntypes_;
-  std::vector<wetdem::TangentialLSD> coeff_;   // (ntypes+1)^2, indexed [itype][jtype]
+  std::vector<wetdem::TangentialLSD> coeff_;  // (ntypes+1)^2, indexed [itype][jtype]
   ContactModelBase *cmodel_;
-  int roll_offset_;                            // rolling_friction lsd's history block
-  std::vector<wetdem::RollingLSD> roll_coeff_;   // its coefficients, same indexing
+  int roll_offset_;                             // rolling_friction lsd's history block
+  std::vector<wetdem::RollingLSD> roll_coeff_;  // its coefficients, same indexing
 };
 
 }  // namespace ContactModels

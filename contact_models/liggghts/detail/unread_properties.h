@@ -23,7 +23,7 @@ namespace wetdem_liggghts {
 inline int edit_distance(const std::string &a, const std::string &b)
 {
   const size_t n = a.size(), m = b.size();
-  std::vector<std::vector<int> > d(n + 1, std::vector<int>(m + 1, 0));
+  std::vector<std::vector<int>> d(n + 1, std::vector<int>(m + 1, 0));
   for (size_t i = 0; i <= n; ++i) d[i][0] = static_cast<int>(i);
   for (size_t j = 0; j <= m; ++j) d[0][j] = static_cast<int>(j);
   auto eq = [](char x, char y) { return std::tolower(x) == std::tolower(y); };
@@ -43,7 +43,7 @@ inline std::vector<std::string> close_matches(const std::string &name,
                                               const std::vector<std::string> &known)
 {
   const int limit = std::max(2, static_cast<int>(name.size()) / 5);
-  std::vector<std::pair<int, std::string> > hits;
+  std::vector<std::pair<int, std::string>> hits;
   for (const std::string &k : known) {
     const int d = edit_distance(name, k);
     if (d <= limit && k != name) hits.push_back(std::make_pair(d, k));
@@ -56,8 +56,8 @@ inline std::vector<std::string> close_matches(const std::string &name,
 }
 
 struct PropertyNames {
-  std::vector<std::string> unread;   // names of the fix property/global that nothing read
-  std::vector<std::string> read;     // names of those that a lookup found
+  std::vector<std::string> unread;  // names of the fix property/global that nothing read
+  std::vector<std::string> read;    // names of those that a lookup found
 };
 
 inline PropertyNames property_names(LAMMPS_NS::Modify *modify)

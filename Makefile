@@ -2,7 +2,7 @@
 #   make deps     install missing Debian packages (apt-get; needs root or sudo)
 #   make build    LIGGGHTS 3.8.0 with the pack's models -> build/liggghts, build/liquid-bridge
 #   make venv     project Python venv (.venv) with the postprocessing package
-#   make lint     style checks (ruff on the Python package and its tests)
+#   make lint     style checks (ruff on the Python package and its tests, clang-format on the C++)
 #   make test     build + lint + the whole suite (ctest for C++, pytest for the rest)
 #   make demo     build + the demo drum, dry and wet, + figures
 SHELL := /bin/bash
@@ -19,9 +19,9 @@ export LIGGGHTS_BIN := $(abspath $(BUILD))/liggghts
 export LIQUID_BRIDGE_BIN := $(abspath $(BUILD))/liquid-bridge
 
 DEB_PACKAGES := build-essential cmake patch xz-utils libopenmpi-dev openmpi-bin libvtk9-dev \
-                libjpeg-dev libgtest-dev python3-venv valgrind
+                libjpeg-dev libgtest-dev python3-venv valgrind clang-format
 
-.PHONY: all deps build venv lint lint-python test test-cpp test-python demo bench clean
+.PHONY: all deps build venv lint lint-python lint-cpp test test-cpp test-python demo bench clean
 all: build
 
 deps:
@@ -50,12 +50,18 @@ test-cpp: build
 	cd $(BUILD) && ctest --output-on-failure -j$(JOBS)
 
 # `make lint` runs every checker in LINT_TARGETS; a new checker is one more target added there.
-LINT_TARGETS := lint-python
+LINT_TARGETS := lint-python lint-cpp
 RUFF := $(VENV)/bin/ruff
 RUFF_CONFIG := --config postprocess/pyproject.toml
 PY_LINT_PATHS := postprocess tests/python
 
 lint: $(LINT_TARGETS)
+
+# the pack's C++ against .clang-format (fix: clang-format -i <file>)
+CLANG_FORMAT ?= clang-format
+CPP_LINT_FILES = $(sort $(shell find contact_models tests/cpp -name '*.h' -o -name '*.cpp'))
+lint-cpp: | deps
+	$(CLANG_FORMAT) --dry-run --Werror $(CPP_LINT_FILES)
 
 lint-python: venv
 	$(RUFF) check $(RUFF_CONFIG) $(PY_LINT_PATHS)

@@ -46,6 +46,9 @@ opts=(-o Dir::Etc::SourceList=/dev/null -o Dir::Etc::SourceParts="$work/sources.
       -o Debug::NoLocking=1 -o APT::Sandbox::User=root)
 echo "LIGGGHTS source: fetching $TARBALL through apt-get source (private deb-src configuration)"
 apt-get "${opts[@]}" -qq update
+echo "LIGGGHTS source: apt-get source downloads the .dsc and the orig tarball; Debian's archive has no"
+echo "  .debian.tar.xz for this version, so apt reports '404 Not Found' for it and fails: expected, the"
+echo "  orig tarball is all the build needs and its SHA-256 is checked next"
 ( cd "$work" && apt-get "${opts[@]}" -qq source --download-only liggghts ) || true
 
 if [ ! -f "$work/$TARBALL" ]; then

@@ -244,13 +244,8 @@ WET_ROWS = [
 ]
 
 
-def bridge_available() -> bool:
-    return (REPO / "contact_models" / "liggghts" / "cohesion_model_liquid_bridge.h").exists() and \
-        (HERE / "bridge_1.in").exists()
-
-
 def rows() -> list[Row]:
-    return DRY_ROWS + (WET_ROWS if bridge_available() else [])
+    return DRY_ROWS + WET_ROWS
 
 
 def outcome_text(oc: Outcome) -> str:

@@ -22,7 +22,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from stability_matrix import (DISSIPATIVE_TOL, ELASTIC_TOL, Row, bridge_available, critical_step,
+from stability_matrix import (DISSIPATIVE_TOL, ELASTIC_TOL, Row, critical_step,
                               damping_ratio, limiting, predicted_terms, rows, run_row, sphere_mass)
 
 SETUP_LINE = re.compile(r"check/timestep/lsd: dt = (\S+) s, critical step (\S+) s \(([^,]+), "
@@ -118,7 +118,6 @@ def test_predicted_critical_step_is_where_liggghts_becomes_unstable(row: Row, tm
                                              and np.max(ke) > 10.0 * e_scale)
 
 
-@pytest.mark.skipif(not bridge_available(), reason="cohesion liquid_bridge not in this tree")
 @pytest.mark.parametrize("row", WET_REST_ROWS, ids=_ids(WET_REST_ROWS))
 def test_wet_rest_on_a_wall_stays_at_rest_beyond_the_explicit_dashpot_limit(row: Row, tmp_path: Path) -> None:
     # _resting_on_wall's step unit is the explicit critical step of the spring with the bridge

@@ -111,6 +111,17 @@ class CohesionModel<COHESION_LIQUID_BRIDGE> : public CohesionModelBase
     double theta, cos_t, sin_t;
   };
 
+  // the liquid's and the type pair's part of a bridge's parameters (the radii are the caller's)
+  void set_liquid(wetdem::liquid_bridge::BridgeParams &p, const TypePair &c) const
+  {
+    p.theta = c.theta;
+    p.cos_t = c.cos_t;
+    p.sin_t = c.sin_t;
+    p.gamma = gamma_;
+    p.mu = mu_;
+    p.d_min = dmin_;
+  }
+
 public:
   CohesionModel(LAMMPS *lmp, IContactHistorySetup *hsetup, class ContactModelBase *cmb)
     : CohesionModelBase(lmp, hsetup, cmb), is_wall_(cmb->is_wall()), volume_fixed_(false),
@@ -454,12 +465,7 @@ private:
       p.r1 = r1;
       p.r2 = r2;
       p.k2 = wall ? 0.0 : 1.0 / r2;  // sphere-plane limit k2 = 0
-      p.theta = c.theta;
-      p.cos_t = c.cos_t;
-      p.sin_t = c.sin_t;
-      p.gamma = gamma_;
-      p.mu = mu_;
-      p.d_min = dmin_;
+      set_liquid(p, c);
       inv2R = wetdem::liquid_bridge::half_inverse_reduced_radius(p.r1, p.k2);
       if (d == h[H_GAP]) {
         fs = h[H_FSTATIC];
@@ -555,12 +561,7 @@ private:
           p.k2 = 1.0 / p.r2;
           V = volume_fixed_ ? volume_ : pair_volume(gmin[i], gmin[j]);
         }
-        p.theta = c.theta;
-        p.cos_t = c.cos_t;
-        p.sin_t = c.sin_t;
-        p.gamma = gamma_;
-        p.mu = mu_;
-        p.d_min = dmin_;
+        set_liquid(p, c);
         tables_.push_back(wetdem::liquid_bridge::BridgeTable());
         if (!wetdem::liquid_bridge::build_table(
                 p, V, wetdem::liquid_bridge::rupture_distance(c.theta, V), tables_.back())) {

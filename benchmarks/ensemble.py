@@ -47,10 +47,12 @@ def _paths(a, study: Study) -> Paths:
     return Paths(runs=(a.runs / study.name).resolve(), results=(a.results / study.name).resolve())
 
 
-def write_reports(study: Study, paths: Paths, figures: Path | None, log=None) -> None:
-    """Aggregates, table and figure of every case with finished members."""
+def write_reports(
+    study: Study, paths: Paths, figures: Path | None, cases: list[str] | None = None
+) -> None:
+    """Aggregates, table and figure of each case (default: every case) with finished members."""
     paths.results.mkdir(parents=True, exist_ok=True)
-    for case in study.cases:
+    for case in cases or study.cases:
         sums = report.write_aggregates(study, paths.results, case)
         if not sums:
             continue
@@ -96,7 +98,8 @@ def cmd_run(a) -> int:
         )
         return 0
     paths.runs.mkdir(parents=True, exist_ok=True)
-    lock = acquire_lock(paths.runs)
+    cases = sorted({m.case for m in members})
+    locks = acquire_lock(paths.runs, cases)
     log = Log(paths.runs / "ensemble.log")
     cache: dict = {}
 
@@ -126,7 +129,7 @@ def cmd_run(a) -> int:
             paths,
             a.nice,
             log,
-            lambda: write_reports(study, paths, figures),
+            lambda: write_reports(study, paths, figures, cases),
             a.tick,
         )
         log(f"study {study.name}: runner finished")
@@ -134,7 +137,8 @@ def cmd_run(a) -> int:
         log(f"ERROR: {e}")
         return 1
     finally:
-        lock.unlink(missing_ok=True)
+        for lock in locks:
+            lock.unlink(missing_ok=True)
     return 0
 
 

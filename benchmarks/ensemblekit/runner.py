@@ -101,21 +101,25 @@ def resolve_frozen(
     return Frozen(commit, casedir.resolve(), binary.resolve(), sha256(binary))
 
 
-def acquire_lock(runs: Path) -> Path:
-    """<runs>/runner.pid; refuses while the recorded runner process is alive."""
-    lock = runs / "runner.pid"
-    if lock.exists():
+def acquire_lock(runs: Path, cases: list[str]) -> list[Path]:
+    """<runs>/runner-<case>.pid for each case this runner runs; refuses while a recorded runner
+    of one of these cases is alive (a dry and a wet runner of one study may run side by side)."""
+    locks = [runs / f"runner-{case}.pid" for case in cases]
+    for lock in locks:
+        if not lock.exists():
+            continue
         try:
             pid = int(lock.read_text().split()[0])
             os.kill(pid, 0)
-            raise StudyError(
-                f"another runner of this study is active (pid {pid}, {lock}); "
-                "at most one runs at a time"
-            )
         except (ValueError, ProcessLookupError, IndexError):
-            pass
-    lock.write_text(f"{os.getpid()}\n")
-    return lock
+            continue
+        raise StudyError(
+            f"another runner of this study's {lock.stem.split('-', 1)[1]} members is active "
+            f"(pid {pid}, {lock}); at most one runs per case"
+        )
+    for lock in locks:
+        lock.write_text(f"{os.getpid()}\n")
+    return locks
 
 
 def _collect(

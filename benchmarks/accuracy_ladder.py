@@ -21,7 +21,6 @@ from __future__ import annotations
 import argparse
 import csv
 import math
-import re
 import resource
 import subprocess
 import sys
@@ -32,6 +31,9 @@ from pathlib import Path
 import numpy as np
 
 REPO = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(REPO / "benchmarks"))
+from ensemblekit.member import parse_run_log  # noqa: E402
+
 RHO, D_SMALL, E = 2500.0, 0.002, 0.95
 
 
@@ -126,10 +128,10 @@ def run_rung(rung: Rung, runs: Path, revolutions: float, out_every_rev: float, n
             return res
     res.wall_total_s, res.cpu_total_s = (float(x) for x in (rundir / "wall_seconds.txt").read_text().split())
     text = log.read_text(errors="replace")
-    loops = re.findall(r"Loop time of (\S+) on \d+ procs for (\d+) steps with (\d+) atoms", text)
-    if loops:
-        t, n, a = loops[-1]
-        res.wall_rotation_s, res.rotation_steps, res.atoms = float(t), int(n), int(a)
+    info = parse_run_log(text)
+    if "rotation_steps" in info:
+        res.wall_rotation_s, res.rotation_steps = info["rotation_wall_s"], info["rotation_steps"]
+        res.atoms = info["atoms"]
         res.particle_steps_per_s = res.atoms * res.rotation_steps / res.wall_rotation_s
     res.ke_mean_J = _mean_rotation_ke(text)
     res.curve = _segregation_curve(rundir)

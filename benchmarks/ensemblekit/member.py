@@ -217,9 +217,14 @@ def parse_run_log(text: str) -> dict:
         out["check_element"] = m.group(3)
     loops = _LOOP.findall(text)
     out["loop_wall_s"] = sum(float(t) for t, _, _ in loops)
-    if loops:
-        t, n, a = loops[-1]
-        out["rotation_wall_s"], out["rotation_steps"], out["atoms"] = float(t), int(n), int(a)
+    # the rotation runs in chunks (outputs, checkpoints), each chunk after its "drum: outputs"
+    # line (cases/include/rotate.in): sum the loops from the first one on
+    head, sep, rotation = text.partition("\ndrum: outputs every")
+    rot = _LOOP.findall(rotation) if sep else []
+    if rot:
+        out["rotation_wall_s"] = sum(float(t) for t, _, _ in rot)
+        out["rotation_steps"] = sum(int(n) for _, n, _ in rot)
+        out["atoms"] = int(rot[-1][2])
     return out
 
 

@@ -1,0 +1,41 @@
+"""What the ensemble runner reads from a member's log.liggghts: the rotation phase runs in
+chunks (outputs and checkpoints, cases/include/rotate.in), so its steps and wall time are the
+sums over the chunks after the first "drum: outputs" line, not the last chunk's."""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+import pytest
+
+REPO = Path(__file__).resolve().parents[2]
+sys.path.insert(0, str(REPO / "benchmarks"))
+
+from ensemblekit.member import parse_run_log  # noqa: E402
+
+
+def _loop(t: float, n: int, atoms: int = 1253) -> str:
+    return f"Loop time of {t} on 1 procs for {n} steps with {atoms} atoms, finish time x\n"
+
+
+def test_rotation_steps_and_wall_time_are_summed_over_its_chunks() -> None:
+    settle = _loop(0.5, 487) + _loop(0.8, 487)
+    chunks = [(10.0, 20228), (0.0, 0), (9.5, 20228), (4.25, 10000)]
+    rotation = "".join(
+        "drum: outputs every 16857 steps (0.69 s), mesh every 16857 steps, into runs/x\n"
+        + _loop(t, n)
+        for t, n in chunks
+    )
+    info = parse_run_log("drum: new run\n" + settle + rotation + "drum: done\n")
+    assert info["rotation_steps"] == 20228 + 20228 + 10000
+    assert info["rotation_wall_s"] == pytest.approx(10.0 + 9.5 + 4.25)
+    assert info["loop_wall_s"] == pytest.approx(0.5 + 0.8 + 10.0 + 9.5 + 4.25)
+    assert info["atoms"] == 1253
+    assert info["done"]
+
+
+def test_a_log_that_never_reached_the_rotation_has_no_rotation_numbers() -> None:
+    info = parse_run_log("drum: new run\n" + _loop(0.5, 487))
+    assert "rotation_steps" not in info and "rotation_wall_s" not in info
+    assert not info["done"]

@@ -12,6 +12,7 @@ from __future__ import annotations
 import hashlib
 import os
 import random
+import re
 import shutil
 import signal
 import subprocess
@@ -311,6 +312,19 @@ def test_paper_counts_switch_named(tmp_path):
                    tmp_path, tmp_path / "r")
     assert "paper_counts = 2" in msg and "must be 1" in msg and "or 0" in msg
     assert not (tmp_path / "r").exists()
+
+
+def test_paper_counts_scale_the_papers_counts_with_the_drum_area(tmp_path):
+    # the paper: 92,847 small + 11,606 large beads in the 0.5 m drum; at fixed L the counts of
+    # the same reading in a drum of diameter D are those times (D / 0.5 m)^2
+    d = do.preset_value("test", "D")
+    want = (round(92847 * (d / 0.5) ** 2), round(11606 * (d / 0.5) ** 2))
+    text = _ok(_cmd("drum_dry", tmp_path / "r", "-var", "paper_counts", "1"), tmp_path)
+    m = re.search(r"drum: D = \S+ m, L = \S+ m, N_small = (\d+), N_large = (\d+)", text)
+    ins = re.search(r"drum: inserted (\d+) small \(of \d+\) and (\d+) large", text)
+    assert m and ins, text[-2000:]
+    assert (int(m.group(1)), int(m.group(2))) == want
+    assert (int(ins.group(1)), int(ins.group(2))) == want
 
 
 def test_absolute_input_from_another_folder_says_casedir(tmp_path):

@@ -152,6 +152,55 @@ inline double cap_volume(double h, double r)  // spherical cap of height h on ra
   return (kPi / 3.0) * h * h * (3.0 * r - h);
 }
 
+// Filling angle beta2 on sphere 2 (k2 = 1/r2 > 0) from the contact-angle condition there:
+//   beta2 = arg(zA) - arg(zB),  zA = (P k2 + kappa1) + i Q k2,
+//   zB = (k2 cos(theta) + kappa1) + i k2 sin(theta),
+//   P = kappa1 (d + h1) - cos(alpha1),  Q = sin(alpha1) + kappa1 a1
+// (docs/liquid-bridge.md, "Relation between the two filling angles"); h1 = r1 (1 - cos beta1),
+// a1 = r1 sin beta1 [m]. Gives sin and cos of beta2, no trigonometric call.
+inline void second_filling_angle(const BridgeParams &p, double k2, double d, double kappa1,
+                                 double h1, double a1, double sa1, double ca1, double &sb2,
+                                 double &cb2)
+{
+  const double P = kappa1 * (d + h1) - ca1;
+  const double Q = sa1 + kappa1 * a1;
+  const double xa = P * k2 + kappa1, ya = Q * k2;
+  const double xb = p.cos_t * k2 + kappa1, yb = p.sin_t * k2;
+  const double re = xa * xb + ya * yb, im = ya * xb - xa * yb;
+  const double inv = 1.0 / std::sqrt(re * re + im * im);
+  cb2 = re * inv;
+  sb2 = im * inv;
+}
+
+// The section that carries the force (g.y_star, g.s_star; needs g.a1, g.a2, g.kappa1): the gorge
+// (normal angle pi/2) if it lies on the arc (cos(alpha1) and cos(alpha2) of opposite sign),
+// otherwise the contact line closest to it (docs, "Which section carries the force"). alpha1,
+// alpha2: normal angles at the contact lines; tmax = d + h1 + h2 [m], the arc's axial length.
+inline void set_force_section(ArcGeometry &g, double sa1, double ca1, double sa2, double ca2,
+                              double tmax)
+{
+  if (ca1 * ca2 > 0.0) {
+    if (std::fabs(ca1) <= std::fabs(ca2)) {
+      g.y_star = g.a1;
+      g.s_star = sa1;
+    } else {
+      g.y_star = g.a2;
+      g.s_star = sa2;
+    }
+    return;
+  }
+  // rho2 = a1 - rho1 (1 - sin alpha1) = a1 - cos^2(alpha1) / ((1 + sin alpha1) kappa1);
+  // the gorge lies on the arc, so |cos(alpha1)/kappa1| <= d + h1 + h2 (bounded).
+  double t = 0.0;
+  if (g.kappa1 != 0.0) {
+    t = ca1 / g.kappa1;
+    if (t > tmax) t = tmax;
+    if (t < -tmax) t = -tmax;
+  }
+  g.y_star = g.a1 - ca1 * t / (1.0 + sa1);
+  g.s_star = 1.0;
+}
+
 }  // namespace detail
 
 // Closed-form toroidal geometry for filling angle beta1 at gap d >= 0.
@@ -186,15 +235,7 @@ inline ArcGeometry arc_geometry(const BridgeParams &p, double d, double beta1)
     h2 = 0.0;
     a2 = a1 + num * sb / (1.0 + cb);  // a1 + num tan(beta1/2)
   } else {
-    // beta2 = arg(zA) - arg(zB), zA = (P k2 + kappa1) + i Q k2, zB = (k2 cos th + kappa1) + i k2 sin th
-    const double P = kappa1 * (d + h1) - ca1;
-    const double Q = sa1 + kappa1 * a1;
-    const double xa = P * k2 + kappa1, ya = Q * k2;
-    const double xb = p.cos_t * k2 + kappa1, yb = p.sin_t * k2;
-    const double re = xa * xb + ya * yb, im = ya * xb - xa * yb;
-    const double inv = 1.0 / std::sqrt(re * re + im * im);
-    cb2 = re * inv;
-    sb2 = im * inv;
+    detail::second_filling_angle(p, k2, d, kappa1, h1, a1, sa1, ca1, sb2, cb2);
     h2 = sb2 * sb2 / (1.0 + cb2) * p.r2;  // r2 (1 - cos beta2)
     a2 = sb2 * p.r2;
   }
@@ -212,32 +253,6 @@ inline ArcGeometry arc_geometry(const BridgeParams &p, double d, double beta1)
   vol -= detail::cap_volume(h1, r1);
   if (!plane) vol -= detail::cap_volume(h2, p.r2);
 
-  // force section: the gorge (normal angle pi/2) if it lies on the arc (cos(alpha1) and
-  // cos(alpha2) of opposite sign), otherwise the contact line closest to it (docs, "Which
-  // section carries the force")
-  double y_star, s_star;
-  if (ca1 * ca2 > 0.0) {
-    if (std::fabs(ca1) <= std::fabs(ca2)) {
-      y_star = a1;
-      s_star = sa1;
-    } else {
-      y_star = a2;
-      s_star = sa2;
-    }
-  } else {
-    // rho2 = a1 - rho1 (1 - sin alpha1) = a1 - cos^2(alpha1) / ((1 + sin alpha1) kappa1);
-    // the gorge lies on the arc, so |cos(alpha1)/kappa1| <= d + h1 + h2 (bounded).
-    double t = 0.0;
-    if (kappa1 != 0.0) {
-      t = ca1 / kappa1;
-      const double tmax = d + h1 + h2;
-      if (t > tmax) t = tmax;
-      if (t < -tmax) t = -tmax;
-    }
-    y_star = a1 - ca1 * t / (1.0 + sa1);
-    s_star = 1.0;
-  }
-
   g.beta1 = beta1;
   g.sb2 = sb2;
   g.cb2 = cb2;
@@ -245,8 +260,7 @@ inline ArcGeometry arc_geometry(const BridgeParams &p, double d, double beta1)
   g.a1 = a1;
   g.a2 = a2;
   g.volume = vol;
-  g.y_star = y_star;
-  g.s_star = s_star;
+  detail::set_force_section(g, sa1, ca1, sa2, ca2, d + h1 + h2);
   return g;
 }
 
@@ -406,6 +420,46 @@ struct BridgeState {
 constexpr double kBetaMax = 1.4;  // rad (80 deg): upper bracket for beta1
 constexpr int kMaxEvaluations = 60;
 
+namespace detail {
+
+// First filling angle b [rad] and slope d g/d beta1 [1/rad] of a solve at gap d [m]. With a warm
+// start (have_warm: 0 < warm.beta1 < kBetaMax) the last filling angle moved along the last
+// d(beta1)/d(gap) (kept where that stays inside (0, kBetaMax)) and the last slope; else the
+// small-bridge scaling V ~ r1^3 beta1^4 (order of magnitude only) and no slope (0).
+inline void start_guess(const BridgeParams &p, double d, double volume, const WarmStart &warm,
+                        bool have_warm, double &b, double &slope)
+{
+  if (have_warm) {
+    b = warm.beta1;
+    if (warm.gap >= 0.0) {
+      const double bp = b + warm.dbdd * (d - warm.gap);
+      if (bp > 0.0 && bp < kBetaMax) b = bp;
+    }
+    slope = warm.slope;
+  } else {
+    b = 0.9 * std::sqrt(std::sqrt(volume / (p.r1 * p.r1 * p.r1)));
+    if (b >= kBetaMax) b = 0.5 * kBetaMax;
+    slope = 0.0;
+  }
+}
+
+// The warm start after a solve that ended at filling angle b [rad] with slope [1/rad] at gap
+// d [m]; had_warm: the solve started warm (d(beta1)/d(gap) is then the step from the last gap).
+inline void update_warm_start(WarmStart &warm, bool had_warm, double d, double b, double slope)
+{
+  if (had_warm && warm.gap >= 0.0 && d != warm.gap) {
+    const double db = (b - warm.beta1) / (d - warm.gap);
+    warm.dbdd = std::isfinite(db) ? db : 0.0;
+  } else if (!had_warm) {
+    warm.dbdd = 0.0;
+  }
+  warm.gap = d;
+  warm.beta1 = b;
+  warm.slope = slope > 0.0 && std::isfinite(slope) ? slope : 0.0;
+}
+
+}  // namespace detail
+
 // Solve V(beta1) = volume for the filling angle (safeguarded Newton/secant on g = V(beta1)/V - 1,
 // bracket [0, kBetaMax], bisection fallback, at most kMaxEvaluations closed-form evaluations)
 // and return geometry + static force. d < 0 (overlap) is treated as d = 0. Beyond the rupture
@@ -429,20 +483,7 @@ inline BridgeState solve_bridge(const BridgeParams &p, double d, double volume, 
   double lo = 0.0, hi = kBetaMax;
   double b, slope;
   const bool have_warm = warm.beta1 > 0.0 && warm.beta1 < kBetaMax;
-  if (have_warm) {
-    // predictor: the last filling angle moved along the last d(beta1)/d(gap)
-    b = warm.beta1;
-    if (warm.gap >= 0.0) {
-      const double bp = b + warm.dbdd * (d - warm.gap);
-      if (bp > 0.0 && bp < kBetaMax) b = bp;
-    }
-    slope = warm.slope;
-  } else {
-    // cold start: small-bridge scaling V ~ r1^3 beta1^4 (order of magnitude only)
-    b = 0.9 * std::sqrt(std::sqrt(volume / (p.r1 * p.r1 * p.r1)));
-    if (b >= kBetaMax) b = 0.5 * kBetaMax;
-    slope = 0.0;
-  }
+  detail::start_guess(p, d, volume, warm, have_warm, b, slope);
   double b_prev = 0.0, g_prev = 0.0;
   bool have_prev = false;
   ArcGeometry geo = arc_geometry(p, d, b);
@@ -473,15 +514,7 @@ inline BridgeState solve_bridge(const BridgeParams &p, double d, double volume, 
     ++s.evaluations;
   }
   s.geo = geo;
-  if (have_warm && warm.gap >= 0.0 && d != warm.gap) {
-    const double db = (b - warm.beta1) / (d - warm.gap);
-    warm.dbdd = std::isfinite(db) ? db : 0.0;
-  } else if (!have_warm) {
-    warm.dbdd = 0.0;
-  }
-  warm.gap = d;
-  warm.beta1 = b;
-  warm.slope = slope > 0.0 && std::isfinite(slope) ? slope : 0.0;
+  detail::update_warm_start(warm, have_warm, d, b, slope);
 
   if (kBetaMax - b < 1e-9 && geo.volume < volume) {
     s.status = kTooLarge;  // beyond the pendular range of this closed form

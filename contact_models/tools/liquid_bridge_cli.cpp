@@ -69,20 +69,24 @@ void print_num(const char *key, double v, bool last = false)
   else std::printf("\"%s\": null%s", key, last ? "" : ", ");
 }
 
-}  // namespace
-
-int main(int argc, char **argv)
-{
-  using namespace wetdem::liquid_bridge;
+// the command line's values (NAN: not given)
+struct Options {
   double r1 = NAN, r2 = NAN, gap = NAN, theta_deg = NAN, volume = NAN, gamma = NAN;
   double mu = 0.0, vn = 0.0, dmin = 1e-5, dt = NAN, meff = NAN, nbridges = 1.0;
   bool r2_inf = false;
+  // --dt or --meff given: also the implicit viscous force of the LIGGGHTS model
+  bool implicit() const { return !std::isnan(dt) || !std::isnan(meff); }
+};
 
+// Reads "--name value" / "--name=value" options into o. Returns -1 when the options are read,
+// else the exit status: 0 after --help, 2 on a bad option (reported by fail()).
+int read_options(int argc, char **argv, Options &o)
+{
   const int nopt = 12;
   const char *names[nopt] = {"--r1", "--r2", "--gap",  "--theta-deg", "--volume", "--gamma",
                              "--mu", "--vn", "--dmin", "--dt",        "--meff",   "--bridges"};
-  double *targets[nopt] = {&r1, &r2, &gap,  &theta_deg, &volume, &gamma,
-                           &mu, &vn, &dmin, &dt,        &meff,   &nbridges};
+  double *targets[nopt] = {&o.r1, &o.r2, &o.gap,  &o.theta_deg, &o.volume, &o.gamma,
+                           &o.mu, &o.vn, &o.dmin, &o.dt,        &o.meff,   &o.nbridges};
   bool seen[nopt] = {false};
   for (int i = 1; i < argc; ++i) {
     std::string a = argv[i];
@@ -107,39 +111,49 @@ int main(int argc, char **argv)
     if (!has_inline && i + 1 >= argc) return fail(names[which], "missing value");
     const std::string val = has_inline ? inline_val : std::string(argv[++i]);
     if (which == 1 && (val == "inf" || val == "Inf" || val == "infinity")) {
-      r2_inf = true;
+      o.r2_inf = true;
       continue;
     }
     if (!parse_double(val.c_str(), *targets[which]))
       return fail(names[which], "not a finite number");
   }
-  if (!(r1 > 0.0)) return fail("--r1", "required, must be > 0");
-  if (!r2_inf && !(r2 > 0.0)) return fail("--r2", "required, must be > 0 or 'inf'");
-  if (!(gap >= 0.0)) return fail("--gap", "required, must be >= 0");
-  if (!(theta_deg >= 0.0 && theta_deg < 90.0))
+  return -1;
+}
+
+// The values against their allowed ranges (kUsage): 0, or exit status 2 (reported by fail()).
+int check_options(const Options &o)
+{
+  if (!(o.r1 > 0.0)) return fail("--r1", "required, must be > 0");
+  if (!o.r2_inf && !(o.r2 > 0.0)) return fail("--r2", "required, must be > 0 or 'inf'");
+  if (!(o.gap >= 0.0)) return fail("--gap", "required, must be >= 0");
+  if (!(o.theta_deg >= 0.0 && o.theta_deg < 90.0))
     return fail("--theta-deg",
                 "required, must satisfy 0 <= theta < 90 (theta >= 90 deg would be a "
                 "non-wetting liquid whose bridge repels; not a pendular cohesion model)");
-  if (!(volume > 0.0)) return fail("--volume", "required, must be > 0");
-  if (!(gamma >= 0.0)) return fail("--gamma", "required, must be >= 0");
-  if (!(mu >= 0.0)) return fail("--mu", "must be >= 0");
-  if (!(dmin > 0.0)) return fail("--dmin", "must be > 0");
-  const bool implicit = !std::isnan(dt) || !std::isnan(meff);
-  if (implicit && !(dt > 0.0)) return fail("--dt", "must be > 0 (needed with --meff)");
-  if (implicit && !(meff > 0.0)) return fail("--meff", "must be > 0 (needed with --dt)");
-  if (!(nbridges >= 1.0)) return fail("--bridges", "must be >= 1");
+  if (!(o.volume > 0.0)) return fail("--volume", "required, must be > 0");
+  if (!(o.gamma >= 0.0)) return fail("--gamma", "required, must be >= 0");
+  if (!(o.mu >= 0.0)) return fail("--mu", "must be >= 0");
+  if (!(o.dmin > 0.0)) return fail("--dmin", "must be > 0");
+  if (o.implicit() && !(o.dt > 0.0)) return fail("--dt", "must be > 0 (needed with --meff)");
+  if (o.implicit() && !(o.meff > 0.0)) return fail("--meff", "must be > 0 (needed with --dt)");
+  if (!(o.nbridges >= 1.0)) return fail("--bridges", "must be >= 1");
+  return 0;
+}
 
-  const double k2 = r2_inf ? 0.0 : 1.0 / r2;
-  const double theta = theta_deg * kPi / 180.0;
-  const BridgeParams p = make_params(r1, k2, theta, gamma, mu, dmin);
-  WarmStart warm = {0.0, 0.0, -1.0, 0.0};
-  const BridgeState s = solve_bridge(p, gap, volume, warm);
+const char *status_name(int status)
+{
+  using namespace wetdem::liquid_bridge;
+  if (status == kPinched) return "pinched";
+  if (status == kTooLarge) return "volume_too_large";
+  if (status == kRuptured) return "ruptured";
+  return "converged";
+}
 
-  const char *status = "converged";
-  if (s.status == kPinched) status = "pinched";
-  else if (s.status == kTooLarge) status = "volume_too_large";
-  else if (s.status == kRuptured) status = "ruptured";
-
+// The JSON object of the usage text for the solved bridge s of p at the options' gap.
+void print_bridge(const Options &o, const wetdem::liquid_bridge::BridgeParams &p,
+                  const wetdem::liquid_bridge::BridgeState &s)
+{
+  using namespace wetdem::liquid_bridge;
   const bool invalid = s.status == kPinched || s.status == kTooLarge;
   std::printf("{");
   if (s.status == kRuptured || invalid) {
@@ -153,26 +167,46 @@ int main(int argc, char **argv)
     print_num("rho1", s.geo.kappa1 != 0.0 ? 1.0 / s.geo.kappa1 : NAN);
     print_num("rho2", s.geo.y_star);
     print_num("F_static", s.F_static);
-    print_num("F_viscous", viscous_force(p, s.geo.y_star, gap, vn));
-    print_num("c_viscous", viscous_coefficient(p.mu, p.d_min, half_inverse_reduced_radius(r1, k2),
-                                               s.geo.y_star, gap));
+    print_num("F_viscous", viscous_force(p, s.geo.y_star, o.gap, o.vn));
+    print_num("c_viscous",
+              viscous_coefficient(p.mu, p.d_min, half_inverse_reduced_radius(o.r1, p.k2),
+                                  s.geo.y_star, o.gap));
   }
-  print_num("c_lubrication", lubrication_dashpot(mu, r1 / (1.0 + r1 * k2), dmin));
-  if (implicit) {
-    const double c_lub = lubrication_dashpot(mu, r1 / (1.0 + r1 * k2), dmin);
-    print_num("dashpot_number", dashpot_number(c_lub, dt, meff));
-    const double g = implicit_compliance(nbridges, 0.0, dt, 1.0 / meff);
+  print_num("c_lubrication", lubrication_dashpot(o.mu, o.r1 / (1.0 + o.r1 * p.k2), o.dmin));
+  if (o.implicit()) {
+    const double c_lub = lubrication_dashpot(o.mu, o.r1 / (1.0 + o.r1 * p.k2), o.dmin);
+    print_num("dashpot_number", dashpot_number(c_lub, o.dt, o.meff));
+    const double g = implicit_compliance(o.nbridges, 0.0, o.dt, 1.0 / o.meff);
     const double fi =
-        s.status == kRuptured ? 0.0 : viscous_force_implicit(p, s.geo.y_star, gap, vn, g);
+        s.status == kRuptured ? 0.0 : viscous_force_implicit(p, s.geo.y_star, o.gap, o.vn, g);
     print_num("F_viscous_implicit", invalid ? NAN : fi);
   }
   print_num("d_rupture", s.d_rupture);
-  std::printf("\"status\": \"%s\"}\n", status);
-  if (invalid) {
+  std::printf("\"status\": \"%s\"}\n", status_name(s.status));
+}
+
+}  // namespace
+
+int main(int argc, char **argv)
+{
+  using namespace wetdem::liquid_bridge;
+  Options o;
+  int rc = read_options(argc, argv, o);
+  if (rc >= 0) return rc;
+  rc = check_options(o);
+  if (rc != 0) return rc;
+
+  const double k2 = o.r2_inf ? 0.0 : 1.0 / o.r2;
+  const double theta = o.theta_deg * kPi / 180.0;
+  const BridgeParams p = make_params(o.r1, k2, theta, o.gamma, o.mu, o.dmin);
+  WarmStart warm = {0.0, 0.0, -1.0, 0.0};
+  const BridgeState s = solve_bridge(p, o.gap, o.volume, warm);
+  print_bridge(o, p, s);
+  if (s.status == kPinched || s.status == kTooLarge) {
     std::fprintf(stderr,
                  "liquid-bridge: no valid toroidal bridge for these inputs (status %s: %s); "
                  "no force printed\n",
-                 status,
+                 status_name(s.status),
                  s.status == kPinched ? "the neck closes before the rupture distance"
                                       : "the volume is beyond the pendular range of the model");
     return 3;

@@ -162,164 +162,20 @@ public:
 
   void connectToProperties(PropertyRegistry &registry)
   {
-    using namespace wetdem_liquid_bridge_params;
     const char *caller = "cohesion liquid_bridge";
-    registry.registerProperty("surfaceTension", &MODEL_PARAMS::createSurfaceTension);
-    registry.registerProperty("contactAngle", &MODEL_PARAMS::createContactAngle);
-    registry.registerProperty("fluidViscosity", &createFluidViscosityLB);
-    registry.registerProperty("minSeparationDistance", &createMinSeparationDistanceLB);
-    registry.connect("surfaceTension", gamma_, caller);
-    registry.connect("fluidViscosity", mu_, caller);
-    registry.connect("minSeparationDistance", dmin_, caller);
-    double *theta = NULL;
-    registry.connect("contactAngle", theta, caller);
-    if (volume_fixed_) {
-      registry.registerProperty("liquidBridgeVolume", &createLiquidBridgeVolumeLB);
-      registry.connect("liquidBridgeVolume", volume_, caller);
-    } else {
-      registry.registerProperty("liquidContent", &createLiquidContentLB);
-      registry.connect("liquidContent", content_, caller);
-    }
+    const double *theta = connect_liquid(registry, caller);
     if (force->cg_active()) error->cg(FLERR, caller);
-
-    char msg[512];
-    if (!(gamma_ >= 0.0)) {
-      snprintf(msg, sizeof msg,
-               "%s: surfaceTension (fix property/global, N/m) must be >= 0, got %g", caller,
-               gamma_);
-      error->all(FLERR, msg);
-    }
-    if (!(mu_ >= 0.0)) {
-      snprintf(msg, sizeof msg,
-               "%s: fluidViscosity (fix property/global, Pa s) must be >= 0, got %g", caller, mu_);
-      error->all(FLERR, msg);
-    }
-    if (!(dmin_ > 0.0)) {
-      snprintf(msg, sizeof msg,
-               "%s: minSeparationDistance (fix property/global, absolute length in m, "
-               "the paper's value 1e-5) must be > 0, got %g",
-               caller, dmin_);
-      error->all(FLERR, msg);
-    }
-    if (volume_fixed_ && !(volume_ > 0.0)) {
-      snprintf(msg, sizeof msg,
-               "%s: liquidBridgeVolume (fix property/global, m^3) must be > 0 with "
-               "volume_fixed on, got %g",
-               caller, volume_);
-      error->all(FLERR, msg);
-    }
-    if (!volume_fixed_ && !(content_ >= 0.0 && content_ <= 0.2)) {
-      snprintf(
-          msg, sizeof msg,
-          "%s: liquidContent (fix property/global, liquid volume / solid volume, a "
-          "fraction: 0.03 = 3 %%) must be in [0, 0.2], got %g; above ~0.2 the liquid is no longer in "
-          "pendular bridges (funicular regime) and this model does not apply",
-          caller, content_);
-      error->all(FLERR, msg);
-    }
-
+    check_liquid(caller);
     ntypes_ = registry.max_type();
-    coeff_.assign((ntypes_ + 1) * (ntypes_ + 1), TypePair());
-    double theta_max = 0.0;
-    for (int i = 1; i <= ntypes_; ++i) {
-      if (!(theta[i] >= 0.0 && theta[i] < 0.5 * wetdem::liquid_bridge::kPi)) {
-        snprintf(
-            msg, sizeof msg,
-            "%s: contactAngle of atom type %d is %g deg; allowed 0 <= theta < 90 deg. "
-            "theta >= 90 deg is a non-wetting liquid: its bridge has positive Laplace pressure and "
-            "pushes the particles apart -- not a pendular cohesion, refused",
-            caller, i, theta[i] * 180.0 / wetdem::liquid_bridge::kPi);
-        error->all(FLERR, msg);
-      }
-    }
-    for (int i = 1; i <= ntypes_; ++i)
-      for (int j = 1; j <= ntypes_; ++j) {
-        TypePair &c = coeff_[i * (ntypes_ + 1) + j];
-        c.theta = 0.5 * (theta[i] + theta[j]);
-        c.cos_t = std::cos(c.theta);
-        c.sin_t = std::sin(c.theta);
-        theta_max = std::max(theta_max, c.theta);
-      }
+    const double theta_max = set_type_pairs(theta, caller);
     off_ = (gamma_ == 0.0 && mu_ == 0.0) || (!volume_fixed_ && content_ == 0.0);
 
-    // particle radius/mass range over the current atoms (for range and stability reports)
-    double rmin = 1e300, rmax = 0.0;
-    const int nlocal = atom->nlocal;
-    for (int k = 0; k < nlocal; ++k) {
-      rmin = std::min(rmin, atom->radius[k]);
-      rmax = std::max(rmax, atom->radius[k]);
-    }
-    double g[2] = {rmin, -rmax}, gr[2];
-    MPI_Allreduce(g, gr, 2, MPI_DOUBLE, MPI_MIN, world);
-    rmin = gr[0];
-    rmax = -gr[1];
-    const bool have_atoms = rmax > 0.0;
-
-    // interaction range: (cdf - 1) * (r_i + r_j) >= D_rupt for pairs, (cdf - 1) * r_i for walls,
-    // with a 10 % margin so that rupture is always seen inside the range
-    const double lian = 1.0 + 0.5 * theta_max;
-    double need = 0.0;  // max D_rupt / (r_i + r_j) (pair) or D_rupt / r_i (wall)
-    if (volume_fixed_) {
-      if (!have_atoms) {
-        snprintf(msg, sizeof msg,
-                 "%s: volume_fixed on needs the particles to exist before the first run "
-                 "(the neighbour range is D_rupt relative to the smallest radius)",
-                 caller);
-        error->all(FLERR, msg);
-      }
-      need = lian * std::cbrt(volume_) / (is_wall_ ? rmin : 2.0 * rmin);
-    } else if (is_wall_) {
-      need = lian * std::cbrt(wetdem::liquid_bridge::shi_mccarthy_share(1.0, 0.0, content_));
-    } else {
-      // Shi & McCarthy volume is scale free: scan the size ratio x = r_i/(r_i + r_j)
-      for (int k = 1; k < 1000; ++k) {
-        const double x = k / 1000.0;
-        const double ri = x, rj = 1.0 - x;
-        const double v = wetdem::liquid_bridge::shi_mccarthy_share(ri, 1.0 / rj, content_) +
-                         wetdem::liquid_bridge::shi_mccarthy_share(rj, 1.0 / ri, content_);
-        need = std::max(need, lian * std::cbrt(v));
-      }
-    }
-    range_factor_ = off_ ? 1.0 : 1.0 + 1.1 * need;
-    // a wall's range is registered apart (cmake/patches/0004): the sphere-plane rupture
-    // distance, ~0.43 r, would otherwise widen every particle-pair neighbour list
-    if (is_wall_) neighbor->register_wall_contact_dist_factor(range_factor_);
-    else neighbor->register_contact_dist_factor(range_factor_);
-
-    if (comm->me == 0) {
-      snprintf(msg, sizeof msg,
-               "%s (%s): gamma %g N/m, mu %g Pa s, d_min %g m, %s; contact distance "
-               "factor %.4f (largest D_rupt/%s = %.4f)\n",
-               caller, is_wall_ ? "wall" : "pair", gamma_, mu_, dmin_,
-               volume_fixed_ ? "fixed bridge volume" : "Shi & McCarthy volume split", range_factor_,
-               is_wall_ ? "r_i" : "(r_i + r_j)", need);
-      if (screen) fputs(msg, screen);
-      if (logfile) fputs(msg, logfile);
-    }
-
+    double rmin, rmax;
+    const bool have_atoms = radius_range(rmin, rmax);
+    set_interaction_range(caller, theta_max, rmin, have_atoms);
     report_viscous_stability(caller, have_atoms);
     build_tables(caller, have_atoms);
-
-    count_ = static_cast<FixPropertyAtom *>(modify->find_fix_property(
-        "liquidBridgeCount", "property/atom", "scalar", 0, 0, caller, false));
-    // the count of the previous force evaluation, sent to ghost atoms: n of the implicit force.
-    // Created here (init, atoms read) so that a restart file restores it: the first step after
-    // read_restart then uses the n it would have used without the restart
-    if (!is_wall_ && !modify->find_fix_property("liquidBridgeCountLast", "property/atom", "scalar",
-                                                0, 0, caller, false)) {
-      const char *args[9] = {"liquidBridgeCountLast",
-                             "all",
-                             "property/atom",
-                             "liquidBridgeCountLast",
-                             "scalar",
-                             "yes",
-                             "yes",
-                             "no",
-                             "0."};
-      modify->add_fix(9, const_cast<char **>(args));
-    }
-    last_ = static_cast<FixPropertyAtom *>(modify->find_fix_property(
-        "liquidBridgeCountLast", "property/atom", "scalar", 0, 0, caller, false));
+    connect_bridge_counts(caller);
   }
 
   // Called by the pair style before its loop over neighbour pairs (fix wall/gran does not call
@@ -394,6 +250,199 @@ public:
   }
 
 private:
+  // registers and connects the liquid's properties (fix property/global); returns the contact
+  // angle per atom type [rad], index 1..ntypes
+  const double *connect_liquid(PropertyRegistry &registry, const char *caller)
+  {
+    using namespace wetdem_liquid_bridge_params;
+    registry.registerProperty("surfaceTension", &MODEL_PARAMS::createSurfaceTension);
+    registry.registerProperty("contactAngle", &MODEL_PARAMS::createContactAngle);
+    registry.registerProperty("fluidViscosity", &createFluidViscosityLB);
+    registry.registerProperty("minSeparationDistance", &createMinSeparationDistanceLB);
+    registry.connect("surfaceTension", gamma_, caller);
+    registry.connect("fluidViscosity", mu_, caller);
+    registry.connect("minSeparationDistance", dmin_, caller);
+    double *theta = NULL;
+    registry.connect("contactAngle", theta, caller);
+    if (volume_fixed_) {
+      registry.registerProperty("liquidBridgeVolume", &createLiquidBridgeVolumeLB);
+      registry.connect("liquidBridgeVolume", volume_, caller);
+    } else {
+      registry.registerProperty("liquidContent", &createLiquidContentLB);
+      registry.connect("liquidContent", content_, caller);
+    }
+    return theta;
+  }
+
+  // the scalar liquid properties against their allowed ranges (header comment)
+  void check_liquid(const char *caller)
+  {
+    char msg[512];
+    if (!(gamma_ >= 0.0)) {
+      snprintf(msg, sizeof msg,
+               "%s: surfaceTension (fix property/global, N/m) must be >= 0, got %g", caller,
+               gamma_);
+      error->all(FLERR, msg);
+    }
+    if (!(mu_ >= 0.0)) {
+      snprintf(msg, sizeof msg,
+               "%s: fluidViscosity (fix property/global, Pa s) must be >= 0, got %g", caller, mu_);
+      error->all(FLERR, msg);
+    }
+    if (!(dmin_ > 0.0)) {
+      snprintf(msg, sizeof msg,
+               "%s: minSeparationDistance (fix property/global, absolute length in m, "
+               "the paper's value 1e-5) must be > 0, got %g",
+               caller, dmin_);
+      error->all(FLERR, msg);
+    }
+    if (volume_fixed_ && !(volume_ > 0.0)) {
+      snprintf(msg, sizeof msg,
+               "%s: liquidBridgeVolume (fix property/global, m^3) must be > 0 with "
+               "volume_fixed on, got %g",
+               caller, volume_);
+      error->all(FLERR, msg);
+    }
+    if (!volume_fixed_ && !(content_ >= 0.0 && content_ <= 0.2)) {
+      snprintf(
+          msg, sizeof msg,
+          "%s: liquidContent (fix property/global, liquid volume / solid volume, a "
+          "fraction: 0.03 = 3 %%) must be in [0, 0.2], got %g; above ~0.2 the liquid is no longer in "
+          "pendular bridges (funicular regime) and this model does not apply",
+          caller, content_);
+      error->all(FLERR, msg);
+    }
+  }
+
+  // checks the contact angle of every atom type and fills coeff_ (pair angle = mean of the two
+  // types'); returns the largest pair angle [rad]
+  double set_type_pairs(const double *theta, const char *caller)
+  {
+    char msg[512];
+    coeff_.assign((ntypes_ + 1) * (ntypes_ + 1), TypePair());
+    double theta_max = 0.0;
+    for (int i = 1; i <= ntypes_; ++i) {
+      if (!(theta[i] >= 0.0 && theta[i] < 0.5 * wetdem::liquid_bridge::kPi)) {
+        snprintf(
+            msg, sizeof msg,
+            "%s: contactAngle of atom type %d is %g deg; allowed 0 <= theta < 90 deg. "
+            "theta >= 90 deg is a non-wetting liquid: its bridge has positive Laplace pressure and "
+            "pushes the particles apart -- not a pendular cohesion, refused",
+            caller, i, theta[i] * 180.0 / wetdem::liquid_bridge::kPi);
+        error->all(FLERR, msg);
+      }
+    }
+    for (int i = 1; i <= ntypes_; ++i)
+      for (int j = 1; j <= ntypes_; ++j) {
+        TypePair &c = coeff_[i * (ntypes_ + 1) + j];
+        c.theta = 0.5 * (theta[i] + theta[j]);
+        c.cos_t = std::cos(c.theta);
+        c.sin_t = std::sin(c.theta);
+        theta_max = std::max(theta_max, c.theta);
+      }
+    return theta_max;
+  }
+
+  // particle radius range [m] over the current atoms of all processes (for the range and the
+  // stability reports); false when there are no atoms yet
+  bool radius_range(double &rmin, double &rmax) const
+  {
+    rmin = 1e300;
+    rmax = 0.0;
+    const int nlocal = atom->nlocal;
+    for (int k = 0; k < nlocal; ++k) {
+      rmin = std::min(rmin, atom->radius[k]);
+      rmax = std::max(rmax, atom->radius[k]);
+    }
+    double g[2] = {rmin, -rmax}, gr[2];
+    MPI_Allreduce(g, gr, 2, MPI_DOUBLE, MPI_MIN, world);
+    rmin = gr[0];
+    rmax = -gr[1];
+    return rmax > 0.0;
+  }
+
+  // largest D_rupt / (r_i + r_j) of a pair (D_rupt / r_i of a wall) the liquid can form:
+  // D_rupt = (1 + theta/2) V^(1/3) (Lian et al. 1993) at the largest pair angle theta_max [rad]
+  double largest_rupture_ratio(const char *caller, double theta_max, double rmin, bool have_atoms)
+  {
+    const double lian = 1.0 + 0.5 * theta_max;
+    double need = 0.0;
+    if (volume_fixed_) {
+      if (!have_atoms) {
+        char msg[512];
+        snprintf(msg, sizeof msg,
+                 "%s: volume_fixed on needs the particles to exist before the first run "
+                 "(the neighbour range is D_rupt relative to the smallest radius)",
+                 caller);
+        error->all(FLERR, msg);
+      }
+      need = lian * std::cbrt(volume_) / (is_wall_ ? rmin : 2.0 * rmin);
+    } else if (is_wall_) {
+      need = lian * std::cbrt(wetdem::liquid_bridge::shi_mccarthy_share(1.0, 0.0, content_));
+    } else {
+      // Shi & McCarthy volume is scale free: scan the size ratio x = r_i/(r_i + r_j)
+      for (int k = 1; k < 1000; ++k) {
+        const double x = k / 1000.0;
+        const double ri = x, rj = 1.0 - x;
+        const double v = wetdem::liquid_bridge::shi_mccarthy_share(ri, 1.0 / rj, content_) +
+                         wetdem::liquid_bridge::shi_mccarthy_share(rj, 1.0 / ri, content_);
+        need = std::max(need, lian * std::cbrt(v));
+      }
+    }
+    return need;
+  }
+
+  // interaction range: (cdf - 1) * (r_i + r_j) >= D_rupt for pairs, (cdf - 1) * r_i for walls,
+  // with a 10 % margin so that rupture is always seen inside the range; registered with the
+  // neighbour lists and reported
+  void set_interaction_range(const char *caller, double theta_max, double rmin, bool have_atoms)
+  {
+    const double need = largest_rupture_ratio(caller, theta_max, rmin, have_atoms);
+    range_factor_ = off_ ? 1.0 : 1.0 + 1.1 * need;
+    // a wall's range is registered apart (cmake/patches/0004): the sphere-plane rupture
+    // distance, ~0.43 r, would otherwise widen every particle-pair neighbour list
+    if (is_wall_) neighbor->register_wall_contact_dist_factor(range_factor_);
+    else neighbor->register_contact_dist_factor(range_factor_);
+
+    if (comm->me == 0) {
+      char msg[512];
+      snprintf(msg, sizeof msg,
+               "%s (%s): gamma %g N/m, mu %g Pa s, d_min %g m, %s; contact distance "
+               "factor %.4f (largest D_rupt/%s = %.4f)\n",
+               caller, is_wall_ ? "wall" : "pair", gamma_, mu_, dmin_,
+               volume_fixed_ ? "fixed bridge volume" : "Shi & McCarthy volume split", range_factor_,
+               is_wall_ ? "r_i" : "(r_i + r_j)", need);
+      if (screen) fputs(msg, screen);
+      if (logfile) fputs(msg, logfile);
+    }
+  }
+
+  // the per-particle bridge counts: liquidBridgeCount (created with the pair style) and
+  // liquidBridgeCountLast, the count of the previous force evaluation, sent to ghost atoms: n
+  // of the implicit force. The latter is created here (init, atoms read) so that a restart file
+  // restores it: the first step after read_restart then uses the n it would have used without
+  // the restart
+  void connect_bridge_counts(const char *caller)
+  {
+    count_ = static_cast<FixPropertyAtom *>(modify->find_fix_property(
+        "liquidBridgeCount", "property/atom", "scalar", 0, 0, caller, false));
+    if (!is_wall_ && !modify->find_fix_property("liquidBridgeCountLast", "property/atom", "scalar",
+                                                0, 0, caller, false)) {
+      const char *args[9] = {"liquidBridgeCountLast",
+                             "all",
+                             "property/atom",
+                             "liquidBridgeCountLast",
+                             "scalar",
+                             "yes",
+                             "yes",
+                             "no",
+                             "0."};
+      modify->add_fix(9, const_cast<char **>(args));
+    }
+    last_ = static_cast<FixPropertyAtom *>(modify->find_fix_property(
+        "liquidBridgeCountLast", "property/atom", "scalar", 0, 0, caller, false));
+  }
+
   bigint step_now() const { return is_wall_ ? update->ntimestep : pass_step_; }
 
   bool stale(const double *h) const { return step_now() - static_cast<bigint>(h[H_STEP]) > 1; }

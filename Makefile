@@ -2,7 +2,7 @@
 #   make deps     install missing Debian packages (apt-get; needs root or sudo)
 #   make build    LIGGGHTS 3.8.0 with the pack's models -> build/liggghts, build/liquid-bridge
 #   make venv     project Python venv (.venv) with the postprocessing package
-#   make lint     style checks (ruff on the Python package and its tests, clang-format on the C++)
+#   make lint     style checks (ruff on the Python and its tests, clang-format on the C++)
 #   make test     build + lint + the whole suite (ctest for C++, pytest for the rest)
 #   make demo     build + the demo drum, dry and wet, + figures
 SHELL := /bin/bash
@@ -53,7 +53,7 @@ test-cpp: build
 LINT_TARGETS := lint-python lint-cpp
 RUFF := $(VENV)/bin/ruff
 RUFF_CONFIG := --config postprocess/pyproject.toml
-PY_LINT_PATHS := postprocess tests/python
+PY_LINT_PATHS := postprocess tests/python tests/scenes benchmarks
 
 lint: $(LINT_TARGETS)
 

@@ -1,5 +1,6 @@
 #!/usr/bin/env python3
-"""Ensembles of drum runs: members = case (dry|wet) x setting (dt/t_crit, k_n factor) x insertion seed.
+"""Ensembles of drum runs: members = case (dry|wet) x setting (dt/t_crit, k_n factor) x insertion
+seed.
 
 Studies are defined in benchmarks/ensemble_studies.toml. Each member is one run of
 cases/drum_{dry,wet}.in from a FROZEN copy of the case files and the binary (so that changes on
@@ -73,8 +74,8 @@ def write_reports(
             plots.figure(
                 sums,
                 figures / f"ensemble_{study.name}_{case}.png",
-                f"{study.name} {case}: D = {1000 * study.D:g} mm, {study.revolutions:g} revolutions, "
-                f"ensemble mean S(t)",
+                f"{study.name} {case}: D = {1000 * study.D:g} mm, "
+                f"{study.revolutions:g} revolutions, ensemble mean S(t)",
             )
 
 
@@ -89,7 +90,8 @@ def cmd_run(a) -> int:
             done = read_result(paths.resdir(m))
             state = "pending" if done is None else done["status"]
             print(
-                f"{m.name:24s} {state:9s} steps_per_tc {m.setting.steps_per_tc:.4f} kn_seed {m.setting.kn_seed:g}"
+                f"{m.name:24s} {state:9s} steps_per_tc {m.setting.steps_per_tc:.4f} "
+                f"kn_seed {m.setting.kn_seed:g}"
             )
         frozen = resolve_frozen(study, members[0].case, a.frozen_root, a.binary, a.casedir)
         print(
@@ -172,7 +174,8 @@ def cmd_report(a) -> int:
 
 
 def cmd_freeze(a) -> int:
-    """Frozen case tree <root>/study-<sha> (git worktree, detached) and <root>/bin/liggghts-<sha>."""
+    """Frozen case tree <root>/study-<sha> (git worktree, detached) and
+    <root>/bin/liggghts-<sha>."""
     short = subprocess.run(
         ["git", "-C", str(REPO), "rev-parse", "--short=7", a.sha],
         check=True,

@@ -28,6 +28,7 @@ Results: <out>/results.csv, results.json, table.txt (default out = benchmarks/re
 benchmark states are cached in <out>/state. `--quick` is a seconds-long smoke version (tiny
 bed, few steps) for CI.
 """
+
 from __future__ import annotations
 
 import argparse
@@ -36,7 +37,6 @@ import json
 import os
 import platform
 import shutil
-import statistics
 import subprocess
 import sys
 import time
@@ -45,22 +45,24 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-from benchkit import callgrind, fulldrum, report, scaling, states            # noqa: E402
-from benchkit.liggghts import REPO, SCENES, liggghts_binary           # noqa: E402
-from benchkit.measure import Variant, as_dict, interleave, ratio     # noqa: E402
+import contextlib
+
+from benchkit import callgrind, fulldrum, report, scaling, states  # noqa: E402
+from benchkit.liggghts import REPO, SCENES, liggghts_binary  # noqa: E402
+from benchkit.measure import Variant, as_dict, interleave, ratio  # noqa: E402
 
 GROUPS = ("models", "callgrind", "mpi", "mpiwork", "tune", "full", "fullcg", "scaling")
 SEED_STEPS = 1.8e6
 SEED_DT = 2.0e-4
-SEED_T = SEED_STEPS * SEED_DT          # 360 s simulated
+SEED_T = SEED_STEPS * SEED_DT  # 360 s simulated
 
 
 @dataclass(frozen=True)
 class Config:
-    bed_n_large: int = 2220            # 19,980 beads
+    bed_n_large: int = 2220  # 19,980 beads
     bed_t_settle: float = 0.4
     bed_steps: int = 300
-    bed_reps: int = 3                  # the wet bed costs ~40 s per run on this machine
+    bed_reps: int = 3  # the wet bed costs ~40 s per run on this machine
     demo: bool = True
     demo_steps: int = 3000
     reps: int = 5
@@ -74,22 +76,39 @@ class Config:
     full_steps: int = 200
     full_reps: int = 2
     full_cg_steps: int = 20
-    full_from: Path | None = None      # a settled full case run folder (--full-from)
+    full_from: Path | None = None  # a settled full case run folder (--full-from)
 
 
-QUICK = Config(bed_n_large=40, bed_t_settle=0.05, bed_steps=100, bed_reps=2, demo=False, reps=2,
-               cg_bed_steps=20, mpi_steps_bed=100, mpi_reps=1, tune_steps=100, tune_reps=1)
+QUICK = Config(
+    bed_n_large=40,
+    bed_t_settle=0.05,
+    bed_steps=100,
+    bed_reps=2,
+    demo=False,
+    reps=2,
+    cg_bed_steps=20,
+    mpi_steps_bed=100,
+    mpi_reps=1,
+    tune_steps=100,
+    tune_reps=1,
+)
 
 # contact-model variants: (name, model, wet, dry walls). Stock easo segfaults on walls in
 # LIGGGHTS 3.8.0, so its walls are dry, and liquid_bridge is compared with it on dry walls too.
-MODEL_VARIANTS = (("lsd_dry", "lsd", 0, 0), ("stock_dry", "stock", 0, 0),
-                  ("lsd_wet", "lsd", 1, 0), ("lsd_wet_drywalls", "lsd", 1, 1),
-                  ("stock_wet", "stock", 1, 1))
+MODEL_VARIANTS = (
+    ("lsd_dry", "lsd", 0, 0),
+    ("stock_dry", "stock", 0, 0),
+    ("lsd_wet", "lsd", 1, 0),
+    ("lsd_wet_drywalls", "lsd", 1, 1),
+    ("stock_wet", "stock", 1, 1),
+)
 # (numerator, denominator, quantity, target)
-COMPARISONS = (("lsd_dry", "stock_dry", "dry lsd / stock hooke+history+epsd2", "<= 1.0 (goal 0.9)"),
-               ("lsd_wet_drywalls", "stock_wet", "wet liquid_bridge / stock easo (dry walls)", "<= 1.0"),
-               ("lsd_wet", "lsd_dry", "wet / dry (lsd + liquid_bridge)", "<= 1.3"),
-               ("stock_wet", "stock_dry", "wet / dry (stock easo)", "info"))
+COMPARISONS = (
+    ("lsd_dry", "stock_dry", "dry lsd / stock hooke+history+epsd2", "<= 1.0 (goal 0.9)"),
+    ("lsd_wet_drywalls", "stock_wet", "wet liquid_bridge / stock easo (dry walls)", "<= 1.0"),
+    ("lsd_wet", "lsd_dry", "wet / dry (lsd + liquid_bridge)", "<= 1.3"),
+    ("stock_wet", "stock_dry", "wet / dry (stock easo)", "info"),
+)
 
 
 def scenes(cfg: Config, cache: Path, which: str) -> dict[str, tuple[Path, dict[str, object]]]:
@@ -100,87 +119,164 @@ def scenes(cfg: Config, cache: Path, which: str) -> dict[str, tuple[Path, dict[s
         out["bed"] = (SCENES / "bed_run.in", {"state": bed, "nsteps": cfg.bed_steps})
     if which in ("demo", "both") and cfg.demo:
         demo = states.demo_state(cache)
-        pv = states.preset_values("demo")          # the demo preset's drum and time step
-        out["demo"] = (SCENES / "drum_run.in", {"state": demo, "D": pv["D"],
-                                                "steps_per_tc": pv["steps_per_tc"],
-                                                "meshfile": states.drum_mesh(cache, pv["D"]),
-                                                "nsteps": cfg.demo_steps})
+        pv = states.preset_values("demo")  # the demo preset's drum and time step
+        out["demo"] = (
+            SCENES / "drum_run.in",
+            {
+                "state": demo,
+                "D": pv["D"],
+                "steps_per_tc": pv["steps_per_tc"],
+                "meshfile": states.drum_mesh(cache, pv["D"]),
+                "nsteps": cfg.demo_steps,
+            },
+        )
     return out
 
 
 def group_models(cfg: Config, cache: Path, work: Path, rows: list, raw: dict) -> None:
     for scene, (script, base) in scenes(cfg, cache, "both").items():
-        variants = [Variant(n, script, {**base, "model": m, "wet": w, "drywalls": dw})
-                    for n, m, w, dw in MODEL_VARIANTS]
+        variants = [
+            Variant(n, script, {**base, "model": m, "wet": w, "drywalls": dw})
+            for n, m, w, dw in MODEL_VARIANTS
+        ]
         reps = cfg.bed_reps if scene == "bed" else cfg.reps
         series = interleave(variants, reps, work / "models" / scene, desc=f"models {scene}")
         raw[f"models/{scene}"] = as_dict(series)
         for name, s in series.items():
             if not s.ok:
-                rows.append(report.row("models", scene, f"{name} loop time", None, "s", f"failed: {s.error}"))
+                rows.append(
+                    report.row(
+                        "models", scene, f"{name} loop time", None, "s", f"failed: {s.error}"
+                    )
+                )
                 continue
             sm = s.summary()
-            rows.append(report.row("models", scene, f"{name} loop time (min)", sm["loop_min"], "s",
-                                   f"median {sm['loop_median']:.4g} s, {s.reps if hasattr(s,'reps') else len(s.loop)} reps, "
-                                   f"{s.steps} steps x {s.atoms} atoms, {sm['us_per_atom_step']:.3g} us/atom-step"))
+            rows.append(
+                report.row(
+                    "models",
+                    scene,
+                    f"{name} loop time (min)",
+                    sm["loop_min"],
+                    "s",
+                    f"median {sm['loop_median']:.4g} s, "
+                    f"{s.reps if hasattr(s, 'reps') else len(s.loop)} reps, "
+                    f"{s.steps} steps x {s.atoms} atoms, {sm['us_per_atom_step']:.3g} us/atom-step",
+                )
+            )
         for num, den, q, target in COMPARISONS:
             r = ratio(series[num], series[den])
             if "error" in r:
-                rows.append(report.row("models", scene, q, None, "x", f"target {target}; {r['error']}"))
+                rows.append(
+                    report.row("models", scene, q, None, "x", f"target {target}; {r['error']}")
+                )
             else:
-                rows.append(report.row("models", scene, q, r["paired_median"], "x",
-                                       f"target {target}; paired min {r['paired_min']:.3f}, max "
-                                       f"{r['paired_max']:.3f}, min/min {r['min_over_min']:.3f}, "
-                                       f"med/med {r['median_over_median']:.3f}, {r['reps']} reps"))
+                rows.append(
+                    report.row(
+                        "models",
+                        scene,
+                        q,
+                        r["paired_median"],
+                        "x",
+                        f"target {target}; paired min {r['paired_min']:.3f}, max "
+                        f"{r['paired_max']:.3f}, min/min {r['min_over_min']:.3f}, "
+                        f"med/med {r['median_over_median']:.3f}, {r['reps']} reps",
+                    )
+                )
             raw[f"models/{scene}/{num}:{den}"] = r
 
 
 def group_callgrind(cfg: Config, cache: Path, work: Path, rows: list, raw: dict) -> None:
     if not callgrind.available():
-        rows.append(report.row("callgrind", "-", "instructions", None, "", "valgrind not installed"))
+        rows.append(
+            report.row("callgrind", "-", "instructions", None, "", "valgrind not installed")
+        )
         return
     steps = {"bed": cfg.cg_bed_steps, "demo": cfg.cg_demo_steps}
     for scene, (script, base) in scenes(cfg, cache, "both").items():
         counts: dict[str, dict] = {}
         for name, m, w, dw in MODEL_VARIANTS:
             try:
-                counts[name] = callgrind.count(script, {**base, "model": m, "wet": w, "drywalls": dw,
-                                                        "nsteps": steps[scene]},
-                                               work / "callgrind" / scene / name, annotate=True)
-            except Exception as exc:                     # a variant the binary cannot run
+                counts[name] = callgrind.count(
+                    script,
+                    {**base, "model": m, "wet": w, "drywalls": dw, "nsteps": steps[scene]},
+                    work / "callgrind" / scene / name,
+                    annotate=True,
+                )
+            except Exception as exc:  # a variant the binary cannot run
                 counts[name] = {"error": str(exc).splitlines()[0][:200]}
             c = counts[name]
             if "error" in c:
-                rows.append(report.row("callgrind", scene, f"{name} instructions/step", None, "Ir",
-                                       f"failed: {c['error']}"))
+                rows.append(
+                    report.row(
+                        "callgrind",
+                        scene,
+                        f"{name} instructions/step",
+                        None,
+                        "Ir",
+                        f"failed: {c['error']}",
+                    )
+                )
             else:
-                rows.append(report.row("callgrind", scene, f"{name} instructions/step", c["ir_per_step"],
-                                       "Ir", f"{c['steps']} steps x {c['atoms']} atoms, "
-                                       f"{c['ir_per_step'] / c['atoms']:.0f} Ir/atom-step, "
-                                       f"{c['neighbors']} neighbour pairs"))
+                rows.append(
+                    report.row(
+                        "callgrind",
+                        scene,
+                        f"{name} instructions/step",
+                        c["ir_per_step"],
+                        "Ir",
+                        f"{c['steps']} steps x {c['atoms']} atoms, "
+                        f"{c['ir_per_step'] / c['atoms']:.0f} Ir/atom-step, "
+                        f"{c['neighbors']} neighbour pairs",
+                    )
+                )
         for num, den, q, target in COMPARISONS:
             a, b = counts.get(num, {}), counts.get(den, {})
             if "ir_per_step" in a and "ir_per_step" in b:
-                rows.append(report.row("callgrind", scene, q, a["ir_per_step"] / b["ir_per_step"], "x",
-                                       f"target {target}; instruction ratio"))
+                rows.append(
+                    report.row(
+                        "callgrind",
+                        scene,
+                        q,
+                        a["ir_per_step"] / b["ir_per_step"],
+                        "x",
+                        f"target {target}; instruction ratio",
+                    )
+                )
         raw[f"callgrind/{scene}"] = counts
         if scene == "demo":
-            _callgrind_tune(script, {**base, "model": "lsd", "wet": 0, "nsteps": 5 * steps[scene]},
-                            work / "callgrind" / "tune", rows, raw)
+            _callgrind_tune(
+                script,
+                {**base, "model": "lsd", "wet": 0, "nsteps": 5 * steps[scene]},
+                work / "callgrind" / "tune",
+                rows,
+                raw,
+            )
 
 
 def _callgrind_tune(script: Path, base: dict, work: Path, rows: list, raw: dict) -> None:
     """Instructions per step of the neighbour settings on the rotating demo drum (lsd dry);
     enough steps for several list builds (the demo rebuilds every ~100 steps)."""
-    opts = {"skin_0.5mm": {}, "skin_0.25mm": {"skin": 0.00025}, "skin_1mm": {"skin": 0.001},
-            "sort_off": {"sortfreq": 0}}
+    opts = {
+        "skin_0.5mm": {},
+        "skin_0.25mm": {"skin": 0.00025},
+        "skin_1mm": {"skin": 0.001},
+        "sort_off": {"sortfreq": 0},
+    }
     counts = {k: callgrind.count(script, {**base, **v}, work / k) for k, v in opts.items()}
     raw["callgrind/tune"] = counts
     ref = counts["skin_0.5mm"]["ir_per_step"]
     for k, c in counts.items():
-        rows.append(report.row("callgrind", "demo", f"tune {k} / skin_0.5mm", c["ir_per_step"] / ref, "x",
-                               f"{c['ir_per_step']:.4g} Ir/step, {c['neigh_builds']} builds in {c['steps']} steps, "
-                               f"{c['neighbors']} pairs"))
+        rows.append(
+            report.row(
+                "callgrind",
+                "demo",
+                f"tune {k} / skin_0.5mm",
+                c["ir_per_step"] / ref,
+                "x",
+                f"{c['ir_per_step']:.4g} Ir/step, "
+                f"{c['neigh_builds']} builds in {c['steps']} steps, {c['neighbors']} pairs",
+            )
+        )
 
 
 def _shifted_state(base: dict, cache: Path) -> tuple[Path, float]:
@@ -196,8 +292,11 @@ def group_mpi(cfg: Config, cache: Path, work: Path, rows: list, raw: dict) -> No
         nsteps = cfg.mpi_steps_demo if scene == "demo" else cfg.mpi_steps_bed
         grid, alt = ("* 1 1", "1 1 *") if scene == "demo" else ("2 1 1", "1 2 1")
         b = {**base, "model": "lsd", "wet": 0, "nsteps": nsteps, "pgrid": grid}
-        variants = [Variant("np1", script, {**b, "pgrid": "1 1 1"}, 1), Variant("np2", script, b, 2),
-                    Variant("np2_alt", script, {**b, "pgrid": alt}, 2)]
+        variants = [
+            Variant("np1", script, {**b, "pgrid": "1 1 1"}, 1),
+            Variant("np2", script, b, 2),
+            Variant("np2_alt", script, {**b, "pgrid": alt}, 2),
+        ]
         grids = {"np1": "1 1 1", "np2": grid, "np2_alt": alt}
         if scene == "demo":
             shifted, xm = _shifted_state(base, cache)
@@ -212,18 +311,37 @@ def group_mpi(cfg: Config, cache: Path, work: Path, rows: list, raw: dict) -> No
                 sm = s.summary()
                 parts = sm["parts_median"]
                 g = grids[name]
-                rows.append(report.row("mpi", scene, f"{name} loop time (min)", sm["loop_min"], "s",
-                                       f"grid '{g}', atoms max/ave {s.imbalance:.2f}, median {sm['loop_median']:.4g} s; comm "
-                                       f"{parts.get('Comm', 0):.3g} s, pair {parts.get('Pair', 0):.3g} s"))
+                rows.append(
+                    report.row(
+                        "mpi",
+                        scene,
+                        f"{name} loop time (min)",
+                        sm["loop_min"],
+                        "s",
+                        f"grid '{g}', atoms max/ave {s.imbalance:.2f}, "
+                        f"median {sm['loop_median']:.4g} s; comm "
+                        f"{parts.get('Comm', 0):.3g} s, pair {parts.get('Pair', 0):.3g} s",
+                    )
+                )
             else:
-                rows.append(report.row("mpi", scene, f"{name} loop time", None, "s", f"failed: {s.error}"))
+                rows.append(
+                    report.row("mpi", scene, f"{name} loop time", None, "s", f"failed: {s.error}")
+                )
         for two in [v.name for v in variants[1:]]:
             r = ratio(series["np1"], series[two])
             if "error" not in r:
-                rows.append(report.row("mpi", scene, f"speedup 1 -> 2 ranks ({two})", r["paired_median"], "x",
-                                       f"target >= 1.7 (demo); paired min {r['paired_min']:.3f}, "
-                                       f"max {r['paired_max']:.3f}, min/min {r['min_over_min']:.3f}; "
-                                       f"load avg {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores"))
+                rows.append(
+                    report.row(
+                        "mpi",
+                        scene,
+                        f"speedup 1 -> 2 ranks ({two})",
+                        r["paired_median"],
+                        "x",
+                        f"target >= 1.7 (demo); paired min {r['paired_min']:.3f}, "
+                        f"max {r['paired_max']:.3f}, min/min {r['min_over_min']:.3f}; "
+                        f"load avg {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores",
+                    )
+                )
             raw[f"mpi/{scene}/np1:{two}"] = r
 
 
@@ -236,28 +354,63 @@ def group_mpiwork(cfg: Config, cache: Path, work: Path, rows: list, raw: dict) -
         grid = "* 1 1" if scene == "demo" else "2 1 1"
         b = {**base, "model": "lsd", "wet": 0, "nsteps": steps[scene]}
         one = callgrind.count(script, {**b, "pgrid": "1 1 1"}, work / "mpiwork" / scene / "np1")
-        two = callgrind.count_ranks(script, {**b, "pgrid": grid}, work / "mpiwork" / scene / "np2", 2)
+        two = callgrind.count_ranks(
+            script, {**b, "pgrid": grid}, work / "mpiwork" / scene / "np2", 2
+        )
         w1 = one["instructions"]
         runs = {"np2": two}
         if scene == "demo":
             shifted, xm = _shifted_state(base, cache)
             runs["np2_shifted_box"] = callgrind.count_ranks(
-                script, {**b, "pgrid": grid, "state": shifted}, work / "mpiwork" / scene / "np2s", 2)
+                script, {**b, "pgrid": grid, "state": shifted}, work / "mpiwork" / scene / "np2s", 2
+            )
             runs["np2_shifted_box"]["cut_x"] = xm
             runs["np2_balanced"] = callgrind.count_ranks(
-                script, {**b, "pgrid": grid, "balance": 1}, work / "mpiwork" / scene / "np2b", 2)
+                script, {**b, "pgrid": grid, "balance": 1}, work / "mpiwork" / scene / "np2b", 2
+            )
         raw[f"mpiwork/{scene}"] = {"np1": one, **runs}
         for name, two in runs.items():
-            ranks = ", ".join(f"rank {k}: work {r['work']:.3e}, MPI {r['mpi']:.3e}"
-                              for k, r in enumerate(two["ranks"]))
-            where = (f"cut at x = {two['cut_x'] * 1000:.1f} mm" if "cut_x" in two else
-                     "fix balance/slab" if name == "np2_balanced" else "cut at the box centre")
-            rows.append(report.row("mpiwork", scene, f"ideal speedup 1 -> 2 ranks ({name})", w1 / two["work_max"],
-                                   "x", f"grid '{grid}', {where}, {two['steps']} steps; 1 rank {w1:.3e} Ir; {ranks}"))
-            rows.append(report.row("mpiwork", scene, f"parallel overhead ({name}: work 2 ranks / 1 rank)",
-                                   two["work_sum"] / w1, "x", "ghost copies, comm packing, duplicated work"))
-            rows.append(report.row("mpiwork", scene, f"work imbalance ({name}: max / mean)",
-                                   two["work_max"] / (0.5 * two["work_sum"]), "x", where))
+            ranks = ", ".join(
+                f"rank {k}: work {r['work']:.3e}, MPI {r['mpi']:.3e}"
+                for k, r in enumerate(two["ranks"])
+            )
+            where = (
+                f"cut at x = {two['cut_x'] * 1000:.1f} mm"
+                if "cut_x" in two
+                else "fix balance/slab"
+                if name == "np2_balanced"
+                else "cut at the box centre"
+            )
+            rows.append(
+                report.row(
+                    "mpiwork",
+                    scene,
+                    f"ideal speedup 1 -> 2 ranks ({name})",
+                    w1 / two["work_max"],
+                    "x",
+                    f"grid '{grid}', {where}, {two['steps']} steps; 1 rank {w1:.3e} Ir; {ranks}",
+                )
+            )
+            rows.append(
+                report.row(
+                    "mpiwork",
+                    scene,
+                    f"parallel overhead ({name}: work 2 ranks / 1 rank)",
+                    two["work_sum"] / w1,
+                    "x",
+                    "ghost copies, comm packing, duplicated work",
+                )
+            )
+            rows.append(
+                report.row(
+                    "mpiwork",
+                    scene,
+                    f"work imbalance ({name}: max / mean)",
+                    two["work_max"] / (0.5 * two["work_sum"]),
+                    "x",
+                    where,
+                )
+            )
 
 
 def group_tune(cfg: Config, cache: Path, work: Path, rows: list, raw: dict) -> None:
@@ -284,10 +437,18 @@ def group_tune(cfg: Config, cache: Path, work: Path, rows: list, raw: dict) -> N
             continue
         r = ratio(s, series["default"])
         sm = s.summary()
-        rows.append(report.row("tune", scene, f"{name} / default", r["paired_median"], "x",
-                               f"{options[name] or 'skin 0.5 mm, bin, sort 1000'}; min {sm['loop_min']:.4g} s, "
-                               f"{s.neigh_builds} builds, {s.neighbors} pairs, "
-                               f"neigh {sm['parts_median'].get('Neigh', 0):.3g} s"))
+        rows.append(
+            report.row(
+                "tune",
+                scene,
+                f"{name} / default",
+                r["paired_median"],
+                "x",
+                f"{options[name] or 'skin 0.5 mm, bin, sort 1000'}; min {sm['loop_min']:.4g} s, "
+                f"{s.neigh_builds} builds, {s.neighbors} pairs, "
+                f"neigh {sm['parts_median'].get('Neigh', 0):.3g} s",
+            )
+        )
 
 
 def group_full(cfg: Config, cache: Path, work: Path, rows: list, raw: dict) -> None:
@@ -311,71 +472,162 @@ def group_scaling(cfg: Config, cache: Path, work: Path, rows: list, raw: dict) -
 
 
 # grids for the paper estimate: slabs along x, and x-z grids (never cut along the axis y)
-PAPER_GRIDS = [(2, 1, 1), (4, 1, 1), (8, 1, 1), (16, 1, 1), (32, 1, 1), (64, 1, 1),
-               (2, 1, 2), (4, 1, 2), (8, 1, 2), (8, 1, 4), (16, 1, 4), (32, 1, 2), (8, 1, 8),
-               (16, 1, 8)]
-C_GHOST = 0.3     # cost of a ghost particle per step / cost of a local one (assumption, README)
+PAPER_GRIDS = [
+    (2, 1, 1),
+    (4, 1, 1),
+    (8, 1, 1),
+    (16, 1, 1),
+    (32, 1, 1),
+    (64, 1, 1),
+    (2, 1, 2),
+    (4, 1, 2),
+    (8, 1, 2),
+    (8, 1, 4),
+    (16, 1, 4),
+    (32, 1, 2),
+    (8, 1, 8),
+    (16, 1, 8),
+]
+C_GHOST = 0.3  # cost of a ghost particle per step / cost of a local one (assumption, README)
 
 
 def _paper_scaling(state: Path, t1: float | None, dt_case: float, rows: list, raw: dict) -> None:
     x, r, box = scaling.read_state(state)
     # the paper's start (flat, small left / large right) and a mixed bed inclined by a dynamic
     # angle of repose of 30 deg (the rotating state)
-    for label, mixed, tilt, bal in (("paper's start, segregated, flat", False, 0.0, False),
-                                    ("mixed bed, inclined 30 deg", True, 30.0, False),
-                                    ("paper's start, fix balance/slab", False, 0.0, True),
-                                    ("mixed bed, inclined 30 deg, fix balance/slab", True, 30.0, True)):
-        est = scaling.estimate(x, r, box, PAPER_GRIDS, c_ghost=C_GHOST, mixed=mixed, tilt_deg=tilt,
-                               balanced=bal)
+    for label, mixed, tilt, bal in (
+        ("paper's start, segregated, flat", False, 0.0, False),
+        ("mixed bed, inclined 30 deg", True, 30.0, False),
+        ("paper's start, fix balance/slab", False, 0.0, True),
+        ("mixed bed, inclined 30 deg, fix balance/slab", True, 30.0, True),
+    ):
+        est = scaling.estimate(
+            x, r, box, PAPER_GRIDS, c_ghost=C_GHOST, mixed=mixed, tilt_deg=tilt, balanced=bal
+        )
         raw[f"scaling/paper/{label}"] = [e.__dict__ for e in est]
         for e in est:
             hours = (t1 * SEED_T / dt_case / (e.ranks * e.efficiency) / 3600.0) if t1 else None
-            rows.append(report.row("scaling", f"full drum, {label} (paper)",
-                                   f"{e.ranks} ranks grid {' '.join(map(str, e.grid))}", e.efficiency, "eff",
-                                   f"imbalance {e.imbalance:.2f}, ghosts/local {e.ghosts_max:.0f}/{e.local_max:.0f}; "
-                                   + (f"360 s at cases' dt: {hours:.1f} h" if hours else "no 1-rank time")))
+            rows.append(
+                report.row(
+                    "scaling",
+                    f"full drum, {label} (paper)",
+                    f"{e.ranks} ranks grid {' '.join(map(str, e.grid))}",
+                    e.efficiency,
+                    "eff",
+                    f"imbalance {e.imbalance:.2f}, "
+                    f"ghosts/local {e.ghosts_max:.0f}/{e.local_max:.0f}; "
+                    + (f"360 s at cases' dt: {hours:.1f} h" if hours else "no 1-rank time"),
+                )
+            )
 
 
-def _case_dt(kn: float = 1000.0, e: float = 0.95, d: float = 0.002, rho: float = 2500.0,
-             steps_per_tc: float = 16.0) -> float:
+def _case_dt(
+    kn: float = 1000.0,
+    e: float = 0.95,
+    d: float = 0.002,
+    rho: float = 2500.0,
+    steps_per_tc: float = 16.0,
+) -> float:
     """The cases' time step (cases/drum_common.in): small-small contact time / 16."""
     import math
-    m = rho * math.pi / 6.0 * d ** 3
+
+    m = rho * math.pi / 6.0 * d**3
     mstar = 0.5 * m
     lne = math.log(e)
-    zeta = -lne / math.sqrt(math.pi ** 2 + lne ** 2)
+    zeta = -lne / math.sqrt(math.pi**2 + lne**2)
     w0 = math.sqrt(kn / mstar)
-    return math.pi / math.sqrt(w0 ** 2 - (zeta * w0) ** 2) / steps_per_tc
+    return math.pi / math.sqrt(w0**2 - (zeta * w0) ** 2) / steps_per_tc
 
 
 def machine() -> dict[str, object]:
     cpu = ""
-    try:
-        cpu = next(ln.split(":", 1)[1].strip() for ln in open("/proc/cpuinfo") if ln.startswith("model name"))
-    except (OSError, StopIteration):
-        pass
-    git = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=REPO, capture_output=True,
-                         text=True).stdout.strip()
-    return {"cpu": cpu, "cores": os.cpu_count(), "loadavg_start": os.getloadavg(),
-            "kernel": platform.release(), "python": platform.python_version(),
-            "binary": str(liggghts_binary()), "git": git,
-            "utc": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime())}
+    with contextlib.suppress(OSError, StopIteration), open("/proc/cpuinfo") as fh:
+        cpu = next(ln.split(":", 1)[1].strip() for ln in fh if ln.startswith("model name"))
+    git = subprocess.run(
+        ["git", "rev-parse", "--short", "HEAD"], cwd=REPO, capture_output=True, text=True
+    ).stdout.strip()
+    return {
+        "cpu": cpu,
+        "cores": os.cpu_count(),
+        "loadavg_start": os.getloadavg(),
+        "kernel": platform.release(),
+        "python": platform.python_version(),
+        "binary": str(liggghts_binary()),
+        "git": git,
+        "utc": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()),
+    }
+
+
+RUNNERS = {
+    "models": group_models,
+    "callgrind": group_callgrind,
+    "mpi": group_mpi,
+    "mpiwork": group_mpiwork,
+    "tune": group_tune,
+    "full": group_full,
+    "fullcg": group_fullcg,
+    "scaling": group_scaling,
+}
+
+
+def _parser() -> argparse.ArgumentParser:
+    ap = argparse.ArgumentParser(
+        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
+    )
+    ap.add_argument("--quick", action="store_true", help="seconds-long smoke version (tiny bed)")
+    ap.add_argument(
+        "--out",
+        type=Path,
+        default=REPO / "benchmarks" / "results",
+        help="output folder for results.csv/json and table.txt (default: %(default)s)",
+    )
+    ap.add_argument(
+        "--groups",
+        default=None,
+        help=f"comma-separated subset of {','.join(GROUPS)} (default: all; --quick: models,mpi)",
+    )
+    ap.add_argument("--reps", type=int, default=None, help="interleaved repetitions (models group)")
+    ap.add_argument(
+        "--full-from",
+        type=Path,
+        default=None,
+        metavar="RUN_FOLDER",
+        help="settled full-drum case run (its particles_0.dump) for the full, fullcg and "
+        "scaling groups: " + fulldrum.CASE_COMMAND,
+    )
+    ap.add_argument(
+        "--markdown",
+        action="store_true",
+        help="only print the tables of <out>/results.json as Markdown (no runs)",
+    )
+    return ap
+
+
+def _freeze_binary(work: Path) -> str:
+    """One frozen copy of the binary for every run of this invocation (the shared build folder
+    may be rebuilt meanwhile): "same binary" holds by construction. LIGGGHTS_BIN points at the
+    copy; returns its sha256."""
+    work.mkdir(parents=True, exist_ok=True)
+    frozen = work / "liggghts"
+    shutil.copy2(liggghts_binary(), frozen)
+    os.environ["LIGGGHTS_BIN"] = str(frozen)
+    return hashlib.sha256(frozen.read_bytes()).hexdigest()
+
+
+def _keep_other_groups(previous: Path, groups: list[str], rows: list, raw: dict) -> None:
+    """A run of a subset of the groups keeps the other groups' rows and raw data of `previous`."""
+    old = json.loads(previous.read_text())
+    rows += [r for r in old.get("rows", []) if r["group"] not in groups]
+    for k, v in old.get("raw", {}).items():
+        if k.split("/")[0] not in groups and k not in raw:
+            raw[k] = v
+    raw["invocations"] = [
+        i for i in old.get("raw", {}).get("invocations", []) if set(i["groups"]) - set(groups)
+    ]
 
 
 def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--quick", action="store_true", help="seconds-long smoke version (tiny bed)")
-    ap.add_argument("--out", type=Path, default=REPO / "benchmarks" / "results",
-                    help="output folder for results.csv/json and table.txt (default: %(default)s)")
-    ap.add_argument("--groups", default=None,
-                    help=f"comma-separated subset of {','.join(GROUPS)} "
-                         "(default: all; --quick: models,mpi)")
-    ap.add_argument("--reps", type=int, default=None, help="interleaved repetitions (models group)")
-    ap.add_argument("--full-from", type=Path, default=None, metavar="RUN_FOLDER",
-                    help="settled full-drum case run (its particles_0.dump) for the full, fullcg and "
-                         "scaling groups: " + fulldrum.CASE_COMMAND)
-    ap.add_argument("--markdown", action="store_true",
-                    help="only print the tables of <out>/results.json as Markdown (no runs)")
+    ap = _parser()
     args = ap.parse_args(argv)
     if args.markdown:
         data = json.loads((args.out / "results.json").read_text())
@@ -387,8 +639,11 @@ def main(argv: list[str] | None = None) -> int:
         cfg = replace(cfg, reps=args.reps, bed_reps=args.reps)
     if args.full_from:
         cfg = replace(cfg, full_from=args.full_from.resolve())
-    groups = (args.groups.split(",") if args.groups else
-              (["models", "mpi"] if args.quick else list(GROUPS)))
+    groups = (
+        args.groups.split(",")
+        if args.groups
+        else (["models", "mpi"] if args.quick else list(GROUPS))
+    )
     bad = [g for g in groups if g not in GROUPS]
     if bad:
         ap.error(f"unknown group(s) {bad}; allowed: {', '.join(GROUPS)}")
@@ -399,39 +654,30 @@ def main(argv: list[str] | None = None) -> int:
     cache = out / "state"
     work = out / "work"
     cache.mkdir(parents=True, exist_ok=True)
-    for g in groups:                                  # fresh work folders for the groups run now
+    for g in groups:  # fresh work folders for the groups run now
         if (work / g).exists():
             shutil.rmtree(work / g)
-    # one frozen copy of the binary for every run of this invocation (the shared build folder
-    # may be rebuilt meanwhile): "same binary" holds by construction
-    work.mkdir(parents=True, exist_ok=True)
-    frozen = work / "liggghts"
-    shutil.copy2(liggghts_binary(), frozen)
-    binary_sha = hashlib.sha256(frozen.read_bytes()).hexdigest()
-    os.environ["LIGGGHTS_BIN"] = str(frozen)
+    binary_sha = _freeze_binary(work)
     rows: list[dict] = []
-    raw: dict[str, object] = {"machine": {**machine(), "binary_sha256": binary_sha}, "config": cfg.__dict__, "groups": groups,
-                              "command": " ".join([Path(sys.argv[0]).name] + (argv if argv is not None else sys.argv[1:]))}
-    runners = {"models": group_models, "callgrind": group_callgrind, "mpi": group_mpi,
-               "mpiwork": group_mpiwork,
-               "tune": group_tune, "full": group_full, "fullcg": group_fullcg,
-               "scaling": group_scaling}
+    raw: dict[str, object] = {
+        "machine": {**machine(), "binary_sha256": binary_sha},
+        "config": cfg.__dict__,
+        "groups": groups,
+        "command": " ".join(
+            [Path(sys.argv[0]).name] + (argv if argv is not None else sys.argv[1:])
+        ),
+    }
     previous = out / "results.json"
-    if args.groups and previous.exists():            # a subset: keep the other groups' results
-        old = json.loads(previous.read_text())
-        rows += [r for r in old.get("rows", []) if r["group"] not in groups]
-        for k, v in old.get("raw", {}).items():
-            if k.split("/")[0] not in groups and k not in raw:
-                raw[k] = v
-        raw["invocations"] = [i for i in old.get("raw", {}).get("invocations", [])
-                              if set(i["groups"]) - set(groups)]
-    raw.setdefault("invocations", []).append({"machine": raw["machine"], "groups": groups,
-                                              "command": raw["command"]})
+    if args.groups and previous.exists():
+        _keep_other_groups(previous, groups, rows, raw)
+    raw.setdefault("invocations", []).append(
+        {"machine": raw["machine"], "groups": groups, "command": raw["command"]}
+    )
     for g in [g for g in GROUPS if g in groups]:
         t0 = time.time()
-        runners[g](cfg, cache, work, rows, raw)
+        RUNNERS[g](cfg, cache, work, rows, raw)
         raw[f"seconds/{g}"] = time.time() - t0
-        report.write(out, rows, raw)                  # keep partial results
+        report.write(out, rows, raw)  # keep partial results
     raw["machine"]["loadavg_end"] = os.getloadavg()
     report.write(out, rows, raw)
     print(report.table(rows))

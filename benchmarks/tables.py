@@ -16,6 +16,7 @@ it), so a doc's numbers are always those of the committed results.
     .venv/bin/python benchmarks/tables.py --check    # list stale regions, exit 1 if any
     .venv/bin/python benchmarks/tables.py --print NAME
 """
+
 from __future__ import annotations
 
 import argparse
@@ -41,7 +42,7 @@ def _clean(detail: str) -> str:
     """Detail text for a doc: drop the target and load notes that run.py adds for its log."""
     detail = re.sub(r"target [^;]*; ?", "", detail)
     detail = re.sub(r";? ?load avg [^;]*", "", detail)
-    detail = re.sub(r"\(/\S*/src/", "(src/", detail)          # no machine paths in the docs
+    detail = re.sub(r"\(/\S*/src/", "(src/", detail)  # no machine paths in the docs
     return detail.replace("|", "/").strip("; ")
 
 
@@ -54,21 +55,29 @@ def caption(data: Mapping, groups: Iterable[str]) -> str:
             raise SystemExit(f"tables.py: results.json has no invocation of group {g!r}")
         m = inv[-1]["machine"]
         cmd = re.sub(r" --out \S+", "", inv[-1]["command"])
-        out.append(f"`{g}`: {m['utc'][:10]} {m['utc'][11:16]} UTC, commit {m['git']}, "
-                   f"`benchmarks/{cmd}`")
+        out.append(
+            f"`{g}`: {m['utc'][:10]} {m['utc'][11:16]} UTC, commit {m['git']}, `benchmarks/{cmd}`"
+        )
     m = data["raw"]["machine"]
     return f"*Measured on {m['cpu']}, {m['cores']} cores. " + "; ".join(out) + ".*"
 
 
-def pivot(rows: list[Row], pattern: str, cell: Callable[[Row], str] = lambda r: _fmt(r["value"]),
-          first: str = "quantity", scene: Callable[[str], str] = str) -> str:
+def pivot(
+    rows: list[Row],
+    pattern: str,
+    cell: Callable[[Row], str] = lambda r: _fmt(r["value"]),
+    first: str = "quantity",
+    scene: Callable[[str], str] = str,
+) -> str:
     """One line per quantity matching `pattern`, one column per scene."""
     rows = [r for r in rows if re.search(pattern, str(r["quantity"]))]
     scenes = list(dict.fromkeys(str(r["scene"]) for r in rows))
     quantities = list(dict.fromkeys(str(r["quantity"]) for r in rows))
     val = {(str(r["scene"]), str(r["quantity"])): r for r in rows}
-    out = ["| " + " | ".join([first, "unit"] + [scene(s) for s in scenes]) + " |",
-           "|" + "---|" * (len(scenes) + 2)]
+    out = [
+        "| " + " | ".join([first, "unit"] + [scene(s) for s in scenes]) + " |",
+        "|" + "---|" * (len(scenes) + 2),
+    ]
     for q in quantities:
         unit = next(str(val[s, q]["unit"]) for s in scenes if (s, q) in val)
         cells = [cell(val[s, q]) if (s, q) in val else "—" for s in scenes]
@@ -79,8 +88,12 @@ def pivot(rows: list[Row], pattern: str, cell: Callable[[Row], str] = lambda r: 
 def listing(rows: list[Row], pattern: str = ".") -> str:
     """The matching rows with their details."""
     out = ["| scene | quantity | value | unit | detail |", "|---|---|---|---|---|"]
-    out += [f"| {r['scene']} | {r['quantity']} | {_fmt(r['value'])} | {r['unit']} | "
-            f"{_clean(str(r['detail']))} |" for r in rows if re.search(pattern, str(r["quantity"]))]
+    out += [
+        f"| {r['scene']} | {r['quantity']} | {_fmt(r['value'])} | {r['unit']} | "
+        f"{_clean(str(r['detail']))} |"
+        for r in rows
+        if re.search(pattern, str(r["quantity"]))
+    ]
     return "\n".join(out)
 
 
@@ -96,35 +109,44 @@ def bench_table(group: str, body: Callable[[list[Row]], str]) -> Callable[[], st
         if not rows:
             raise SystemExit(f"tables.py: results.json has no rows of group {group!r}")
         return body(rows) + "\n\n" + caption(data, [group])
+
     return make
 
 
 def duration(data: Mapping) -> str:
     """Wall time of each group's last run (raw["seconds/GROUP"])."""
     secs = {k.split("/", 1)[1]: v for k, v in data["raw"].items() if k.startswith("seconds/")}
-    return ("| group | " + " | ".join(secs) + " |\n|" + "---|" * (len(secs) + 1) + "\n"
-            "| minutes | " + " | ".join(f"{v / 60:.1f}" for v in secs.values()) + " |")
+    return (
+        "| group | " + " | ".join(secs) + " |\n|" + "---|" * (len(secs) + 1) + "\n"
+        "| minutes | " + " | ".join(f"{v / 60:.1f}" for v in secs.values()) + " |"
+    )
 
 
 def ladder_markdown(path: Path) -> str:
     """The accuracy ladder (benchmarks/accuracy_ladder.py) as one Markdown table."""
     with open(path, newline="") as f:
         rungs = list(csv.DictReader(f))
-    out = ["| rung | k_n [N/m] | dt / t_crit | dt [s] | D [mm] | wall [s] | CPU [s] | particle-steps/s "
-           "| S RMS error | S end difference | mean / max overlap / d_small | KE / KE_ref - 1 | status |",
-           "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    out = [
+        "| rung | k_n [N/m] | dt / t_crit | dt [s] | D [mm] | wall [s] | CPU [s] "
+        "| particle-steps/s | S RMS error | S end difference "
+        "| mean / max overlap / d_small | KE / KE_ref - 1 | status |",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|",
+    ]
     for r in rungs:
         x = {k: (v if k in ("name", "status") else float(v or "nan")) for k, v in r.items()}
-        out.append(f"| {x['name']} | {x['kn']:g} | {x['fraction']:g} | {x['dt']:.3g} | "
-                   f"{1000 * x['D']:g} | {x['wall_total_s']:.0f} | {x['cpu_total_s']:.0f} | "
-                   f"{x['particle_steps_per_s']:.3g} | {x['S_rms_error']:.4f} | "
-                   f"{x['S_end_difference']:+.4f} | {x['overlap_mean_rel']:.2e} / "
-                   f"{x['overlap_max_rel']:.2e} | {x['ke_rel_to_reference']:+.3f} | {x['status']} |")
+        out.append(
+            f"| {x['name']} | {x['kn']:g} | {x['fraction']:g} | {x['dt']:.3g} | "
+            f"{1000 * x['D']:g} | {x['wall_total_s']:.0f} | {x['cpu_total_s']:.0f} | "
+            f"{x['particle_steps_per_s']:.3g} | {x['S_rms_error']:.4f} | "
+            f"{x['S_end_difference']:+.4f} | {x['overlap_mean_rel']:.2e} / "
+            f"{x['overlap_max_rel']:.2e} | {x['ke_rel_to_reference']:+.3f} | {x['status']} |"
+        )
     return "\n".join(out)
 
 
 def ensemble_markdown(study: str, case: str) -> str:
-    """The table that benchmarks/ensemble.py writes for a study and case (its rule's verdict first)."""
+    """The table that benchmarks/ensemble.py writes for a study and case (its rule's verdict
+    first)."""
     path = REPO / "benchmarks" / "results" / "ensemble" / study / f"{case}_table.md"
     return path.read_text().strip() if path.exists() else "(no finished member yet)"
 
@@ -140,17 +162,31 @@ def _scene_short(s: str) -> str:
 
 
 TABLES: dict[str, Callable[[], str]] = {
-    "bench-models-ratio": bench_table("models", lambda rs: pivot(rs, " / ", first="ratio (wall time, paired median)")),
+    "bench-models-ratio": bench_table(
+        "models", lambda rs: pivot(rs, " / ", first="ratio (wall time, paired median)")
+    ),
     "bench-models-time": bench_table("models", lambda rs: pivot(rs, "loop time", first="variant")),
-    "bench-callgrind-ratio": bench_table("callgrind", lambda rs: pivot(rs, r"^(?!tune).* / ", first="ratio (instructions)")),
-    "bench-callgrind-step": bench_table("callgrind", lambda rs: pivot(rs, "instructions/step", first="variant")),
+    "bench-callgrind-ratio": bench_table(
+        "callgrind", lambda rs: pivot(rs, r"^(?!tune).* / ", first="ratio (instructions)")
+    ),
+    "bench-callgrind-step": bench_table(
+        "callgrind", lambda rs: pivot(rs, "instructions/step", first="variant")
+    ),
     "bench-callgrind-tune": bench_table("callgrind", lambda rs: listing(rs, "^tune")),
     "bench-tune": bench_table("tune", listing),
-    "bench-mpi": bench_table("mpi", lambda rs: pivot(rs, "speedup", first="1 → 2 ranks (paired median)")),
-    "bench-mpiwork": bench_table("mpiwork", lambda rs: pivot(rs, ".", first="per-rank work (instructions)")),
+    "bench-mpi": bench_table(
+        "mpi", lambda rs: pivot(rs, "speedup", first="1 → 2 ranks (paired median)")
+    ),
+    "bench-mpiwork": bench_table(
+        "mpiwork", lambda rs: pivot(rs, ".", first="per-rank work (instructions)")
+    ),
     "bench-full": bench_table("full", listing),
-    "bench-fullcg": bench_table("fullcg", lambda rs: pivot(_nonzero(rs), ".", first="inclusive share")),
-    "bench-scaling": bench_table("scaling", lambda rs: pivot(rs, ".", _scaling_cell, "ranks, grid", _scene_short)),
+    "bench-fullcg": bench_table(
+        "fullcg", lambda rs: pivot(_nonzero(rs), ".", first="inclusive share")
+    ),
+    "bench-scaling": bench_table(
+        "scaling", lambda rs: pivot(rs, ".", _scaling_cell, "ranks, grid", _scene_short)
+    ),
     "bench-duration": lambda: duration(json.loads(RESULTS.read_text())),
     "ladder-dry": lambda: ladder_markdown(FIGURES / "accuracy_ladder.csv"),
     "ladder-wet": lambda: ladder_markdown(FIGURES / "accuracy_ladder_wet.csv"),
@@ -171,6 +207,7 @@ def render(text: str, cache: dict[str, str]) -> str:
         if name not in cache:
             cache[name] = TABLES[name]()
         return m.group(1) + cache[name] + "\n" + m.group(4)
+
     return REGION.sub(one, text)
 
 
@@ -181,8 +218,12 @@ def stale(files: Optional[list[Path]] = None) -> list[Path]:
 
 
 def main(argv: Optional[list[str]] = None) -> int:
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--check", action="store_true", help="change nothing; exit 1 if a region is stale")
+    ap = argparse.ArgumentParser(
+        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
+    )
+    ap.add_argument(
+        "--check", action="store_true", help="change nothing; exit 1 if a region is stale"
+    )
     ap.add_argument("--print", metavar="NAME", choices=sorted(TABLES), help="print one table")
     args = ap.parse_args(argv)
     if args.print:
@@ -191,7 +232,10 @@ def main(argv: Optional[list[str]] = None) -> int:
     if args.check:
         bad = stale()
         for f in bad:
-            print(f"{f.relative_to(REPO)}: generated table differs from the results; run benchmarks/tables.py")
+            print(
+                f"{f.relative_to(REPO)}: generated table differs from the results; "
+                "run benchmarks/tables.py"
+            )
         return 1 if bad else 0
     cache: dict[str, str] = {}
     for p in doc_files():

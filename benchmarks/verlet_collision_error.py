@@ -11,6 +11,7 @@ fix check/timestep/lsd (docs/stability.md, "Why 0.2").
 
     .venv/bin/python benchmarks/verlet_collision_error.py [--markdown]
 """
+
 from __future__ import annotations
 
 import argparse
@@ -19,22 +20,25 @@ import math
 import numpy as np
 
 
-def collision(e: float, fraction: float, phase: float, k: float = 1.0, m: float = 1.0) -> tuple[float, float]:
-    """(KE_out/KE_in, max E/E0) of one collision at dt = fraction * t_crit, onset phase in [0, 1)."""
-    l = math.log(e) if e < 1.0 else 0.0
-    zeta = -l / math.sqrt(math.pi ** 2 + l * l)
+def collision(
+    e: float, fraction: float, phase: float, k: float = 1.0, m: float = 1.0
+) -> tuple[float, float]:
+    """(KE_out/KE_in, max E/E0) of one collision at dt = fraction * t_crit, onset phase in
+    [0, 1)."""
+    log_e = math.log(e) if e < 1.0 else 0.0
+    zeta = -log_e / math.sqrt(math.pi**2 + log_e * log_e)
     c = 2.0 * zeta * math.sqrt(k * m)
     w0 = math.sqrt(k / m)
     h = fraction * 2.0 / w0 * (math.sqrt(1.0 + zeta * zeta) - zeta)
     v0 = 1.0
-    g = phase * v0 * h + 1e-12          # gap (> 0 separated), closing at v0
+    g = phase * v0 * h + 1e-12  # gap (> 0 separated), closing at v0
     v = -v0
 
     def force(g: float, v: float) -> float:
         return -k * g - c * v if g < 0.0 else 0.0
 
     f = force(g, v)
-    e0 = 0.5 * m * v0 ** 2
+    e0 = 0.5 * m * v0**2
     emax = 0.0
     for _ in range(1_000_000):
         v += 0.5 * h * f / m
@@ -59,15 +63,22 @@ def main() -> None:
     for e in (1.0, 0.95, 0.5, 0.1):
         for frac in (0.05, 0.1, 0.2, 0.4, 0.9):
             r = np.array([collision(e, frac, p) for p in phases])
-            l = math.log(e) if e < 1.0 else 0.0
-            zeta = -l / math.sqrt(math.pi ** 2 + l * l)
-            steps = math.pi / math.sqrt(1 - zeta ** 2) / (frac * 2.0 * (math.sqrt(1 + zeta ** 2) - zeta))
+            log_e = math.log(e) if e < 1.0 else 0.0
+            zeta = -log_e / math.sqrt(math.pi**2 + log_e * log_e)
+            steps = (
+                math.pi / math.sqrt(1 - zeta**2) / (frac * 2.0 * (math.sqrt(1 + zeta**2) - zeta))
+            )
             if args.markdown:
-                print(f"| {e} | {frac} | {steps:.0f} | {r[:, 0].min():.4f} .. {r[:, 0].max():.4f} "
-                      f"({e * e:.4f}) | {r[:, 1].max():.4f} |")
+                print(
+                    f"| {e} | {frac} | {steps:.0f} | {r[:, 0].min():.4f} .. {r[:, 0].max():.4f} "
+                    f"({e * e:.4f}) | {r[:, 1].max():.4f} |"
+                )
             else:
-                print(f"e={e:<5} dt/t_crit={frac:<5} steps/contact={steps:5.1f}  KE_out/KE_in "
-                      f"{r[:, 0].min():.4f}..{r[:, 0].max():.4f} (exact {e * e:.4f})  max E/E0 {r[:, 1].max():.4f}")
+                print(
+                    f"e={e:<5} dt/t_crit={frac:<5} steps/contact={steps:5.1f}  KE_out/KE_in "
+                    f"{r[:, 0].min():.4f}..{r[:, 0].max():.4f} (exact {e * e:.4f})  "
+                    f"max E/E0 {r[:, 1].max():.4f}"
+                )
 
 
 if __name__ == "__main__":

@@ -8,6 +8,7 @@ starts from that file: the pack's models and stock, dry and wet, on 1 and 2 rank
 (`benchmarks/scenes/drum_run.in`, the cases' geometry, models and time step, rotating).
 The fill + settle cost is read from the case run's own log.
 """
+
 from __future__ import annotations
 
 import re
@@ -19,15 +20,23 @@ from .liggghts import SCENES
 from .measure import Variant, as_dict, interleave
 
 N_SMALL, N_LARGE = states.SEED_N_SMALL, states.SEED_N_LARGE
-CASE_COMMAND = ("build/liggghts -in cases/drum_dry.in -var preset full -var revolutions 0 "
-                "-var rundir runs/full_settle")
+CASE_COMMAND = (
+    "build/liggghts -in cases/drum_dry.in -var preset full -var revolutions 0 "
+    "-var rundir runs/full_settle"
+)
 
 # (name, model, wet, dry walls, ranks, walls): stock easo cannot take wet walls in LIGGGHTS
 # 3.8.0 and segfaults on primitive walls, so stock wet runs on the dry mesh
-VARIANTS = (("lsd_dry_np1", "lsd", 0, 0, 1, "primitive"), ("stock_dry_np1", "stock", 0, 0, 1, "primitive"),
-            ("lsd_wet_np1", "lsd", 1, 0, 1, "primitive"), ("stock_wet_np1", "stock", 1, 1, 1, "mesh"),
-            ("lsd_dry_np1_mesh", "lsd", 0, 0, 1, "mesh"), ("lsd_wet_np1_mesh", "lsd", 1, 0, 1, "mesh"),
-            ("lsd_dry_np2", "lsd", 0, 0, 2, "primitive"), ("lsd_wet_np2", "lsd", 1, 0, 2, "primitive"))
+VARIANTS = (
+    ("lsd_dry_np1", "lsd", 0, 0, 1, "primitive"),
+    ("stock_dry_np1", "stock", 0, 0, 1, "primitive"),
+    ("lsd_wet_np1", "lsd", 1, 0, 1, "primitive"),
+    ("stock_wet_np1", "stock", 1, 1, 1, "mesh"),
+    ("lsd_dry_np1_mesh", "lsd", 0, 0, 1, "mesh"),
+    ("lsd_wet_np1_mesh", "lsd", 1, 0, 1, "mesh"),
+    ("lsd_dry_np2", "lsd", 0, 0, 2, "primitive"),
+    ("lsd_wet_np2", "lsd", 1, 0, 2, "primitive"),
+)
 
 # callgrind buckets: inclusive instructions of these functions inside Verlet::run (first match
 # of each pattern in callgrind_annotate's inclusive listing)
@@ -64,7 +73,8 @@ def case_state(cache: Path, rundir: Path) -> Path:
     if not dump.exists():
         raise FileNotFoundError(
             f"{dump} not found: the full-drum state comes from a real case run; make it once with\n"
-            f"  {CASE_COMMAND}\n(about 1 h of one core) and pass --full-from runs/full_settle")
+            f"  {CASE_COMMAND}\n(about 1 h of one core) and pass --full-from runs/full_settle"
+        )
     state = cache / f"drum_full_case_{_dump_tag(dump)}.data"
     if not state.exists():
         tmp = state.with_suffix(".tmp")
@@ -75,6 +85,7 @@ def case_state(cache: Path, rundir: Path) -> Path:
 
 def _dump_tag(dump: Path) -> str:
     import hashlib
+
     h = hashlib.sha256()
     with dump.open("rb") as f:
         for chunk in iter(lambda: f.read(1 << 20), b""):
@@ -95,11 +106,15 @@ def settle_cost(rundir: Path) -> dict[str, float]:
     settled = _SETTLED.search(text)
     if not settled:
         raise ValueError(f"{rundir / 'log.liggghts'}: no 'drum: settled' line (run not settled)")
-    before = text[:text.find("drum: settled")]
+    before = text[: text.find("drum: settled")]
     loops = [(float(m.group(1)), int(m.group(3))) for m in _LOOP.finditer(before)]
     procs = {int(m.group(2)) for m in _LOOP.finditer(before)}
-    out = {"wall_s": sum(t for t, _ in loops), "steps": float(sum(n for _, n in loops)),
-           "t_settled_s": float(settled.group(1)), "procs": float(max(procs or {1}))}
+    out = {
+        "wall_s": sum(t for t, _ in loops),
+        "steps": float(sum(n for _, n in loops)),
+        "t_settled_s": float(settled.group(1)),
+        "procs": float(max(procs or {1})),
+    }
     for key, rx in (("packing", _PHI), ("fill", _FILL)):
         m = rx.search(text)
         if m:
@@ -110,9 +125,19 @@ def settle_cost(rundir: Path) -> dict[str, float]:
 def _variants(state: Path, mesh: Path, nsteps: int) -> list[Variant]:
     out = []
     for name, model, wet, drywalls, np, walls in VARIANTS:
-        v = {"state": state, "D": 0.5, "meshfile": mesh, "model": model, "wet": wet,
-             "drywalls": drywalls, "walls": walls, "nsteps": nsteps, "steps_per_tc": 16,
-             "pgrid": "1 1 1" if np == 1 else "* 1 1", "balance": 1 if np > 1 else 0}
+        v = {
+            "state": state,
+            "D": 0.5,
+            "meshfile": mesh,
+            "model": model,
+            "wet": wet,
+            "drywalls": drywalls,
+            "walls": walls,
+            "nsteps": nsteps,
+            "steps_per_tc": 16,
+            "pgrid": "1 1 1" if np == 1 else "* 1 1",
+            "balance": 1 if np > 1 else 0,
+        }
         out.append(Variant(name, SCENES / "drum_run.in", v, np))
     return out
 
@@ -123,36 +148,69 @@ def group(cfg, cache: Path, work: Path, rows: list, raw: dict, rundir: Path | No
         return
     state = case_state(cache, rundir)
     mesh = states.drum_mesh(cache, 0.5)
-    series = interleave(_variants(state, mesh, cfg.full_steps), cfg.full_reps, work / "full",
-                        desc="full drum")
+    series = interleave(
+        _variants(state, mesh, cfg.full_steps), cfg.full_reps, work / "full", desc="full drum"
+    )
     raw["full"] = as_dict(series)
     raw["full/state"] = str(rundir)
     per_step = {}
     for name, s in series.items():
         if not s.ok:
-            rows.append(report.row("full", "full drum (case state)", name, None, "s/step",
-                                   f"failed: {s.error}"))
+            rows.append(
+                report.row(
+                    "full", "full drum (case state)", name, None, "s/step", f"failed: {s.error}"
+                )
+            )
             continue
         per_step[name] = min(s.loop) / s.steps
-        rows.append(report.row("full", "full drum (case state)", f"{name} time per step",
-                               per_step[name], "s/step",
-                               f"min of {len(s.loop)}; {s.atoms} beads, {s.steps} steps, "
-                               f"{s.neigh_builds} neighbour builds, atoms max/ave {s.imbalance:.2f}"))
-        rows.append(report.row("full", "full drum (case state)", f"{name} per bead-step",
-                               1e6 * per_step[name] * s.np / s.atoms, "us core",
-                               f"{s.np} rank(s) x wall time / (beads x steps)"))
+        rows.append(
+            report.row(
+                "full",
+                "full drum (case state)",
+                f"{name} time per step",
+                per_step[name],
+                "s/step",
+                f"min of {len(s.loop)}; {s.atoms} beads, {s.steps} steps, "
+                f"{s.neigh_builds} neighbour builds, atoms max/ave {s.imbalance:.2f}",
+            )
+        )
+        rows.append(
+            report.row(
+                "full",
+                "full drum (case state)",
+                f"{name} per bead-step",
+                1e6 * per_step[name] * s.np / s.atoms,
+                "us core",
+                f"{s.np} rank(s) x wall time / (beads x steps)",
+            )
+        )
     for wet in ("dry", "wet"):
         a, b = per_step.get(f"lsd_{wet}_np1"), per_step.get(f"lsd_{wet}_np2")
         if a and b:
-            rows.append(report.row("full", "full drum (case state)", f"lsd {wet} 1 -> 2 ranks speedup",
-                                   a / b, "x", "min/min of interleaved runs, fix balance/slab on"))
+            rows.append(
+                report.row(
+                    "full",
+                    "full drum (case state)",
+                    f"lsd {wet} 1 -> 2 ranks speedup",
+                    a / b,
+                    "x",
+                    "min/min of interleaved runs, fix balance/slab on",
+                )
+            )
     cost = settle_cost(rundir)
     raw["full/settle"] = cost
-    rows.append(report.row("full", "full drum (case run)", "fill + settle wall time",
-                           cost["wall_s"] / 3600.0, "h",
-                           f"{cost['procs']:.0f} rank(s), {cost['steps']:.0f} steps, settled at "
-                           f"t = {cost['t_settled_s']:.3g} s, packing {cost.get('packing', float('nan')):.3f}, "
-                           f"fill {cost.get('fill', float('nan')):.3f}"))
+    rows.append(
+        report.row(
+            "full",
+            "full drum (case run)",
+            "fill + settle wall time",
+            cost["wall_s"] / 3600.0,
+            "h",
+            f"{cost['procs']:.0f} rank(s), {cost['steps']:.0f} steps, settled at "
+            f"t = {cost['t_settled_s']:.3g} s, packing {cost.get('packing', float('nan')):.3f}, "
+            f"fill {cost.get('fill', float('nan')):.3f}",
+        )
+    )
 
 
 def breakdown(cfg, cache: Path, work: Path, rows: list, raw: dict, rundir: Path | None) -> None:
@@ -167,11 +225,27 @@ def breakdown(cfg, cache: Path, work: Path, rows: list, raw: dict, rundir: Path 
         res = callgrind.count(v.script, v.variables, work / "fullcg" / v.name, annotate=True)
         ir, steps, atoms = res["instructions"], res["steps"], res["atoms"]
         raw[f"fullcg/{v.name}"] = res
-        rows.append(report.row("fullcg", v.name, "instructions per bead-step",
-                               ir / (steps * atoms), "instr", f"{steps} steps, {atoms} beads"))
+        rows.append(
+            report.row(
+                "fullcg",
+                v.name,
+                "instructions per bead-step",
+                ir / (steps * atoms),
+                "instr",
+                f"{steps} steps, {atoms} beads",
+            )
+        )
         for label, share in bucket_shares(work / "fullcg" / v.name / "callgrind_annotate.txt", ir):
-            rows.append(report.row("fullcg", v.name, label, 100.0 * share, "%",
-                                   "inclusive instructions inside Verlet::run"))
+            rows.append(
+                report.row(
+                    "fullcg",
+                    v.name,
+                    label,
+                    100.0 * share,
+                    "%",
+                    "inclusive instructions inside Verlet::run",
+                )
+            )
 
 
 def bucket_shares(annotate: Path, total: int) -> list[tuple[str, float]]:

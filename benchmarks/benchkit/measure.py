@@ -5,12 +5,13 @@ A repetition runs every variant once, in an order that alternates between repeti
 A ratio of two variants is reported as the median and min of the per-repetition ratios, and as
 min/min and median/median of their times.
 """
+
 from __future__ import annotations
 
 import statistics
-from dataclasses import asdict, dataclass, field
+from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Callable, Mapping, Sequence
+from typing import Mapping, Sequence
 
 from tqdm import tqdm
 
@@ -29,8 +30,8 @@ class Variant:
 class Series:
     variant: str
     np: int
-    loop: list[float] = field(default_factory=list)        # LIGGGHTS Loop time [s]
-    cpu: list[float] = field(default_factory=list)         # process CPU [s] (incl. setup)
+    loop: list[float] = field(default_factory=list)  # LIGGGHTS Loop time [s]
+    cpu: list[float] = field(default_factory=list)  # process CPU [s] (incl. setup)
     parts: list[dict[str, float]] = field(default_factory=list)
     steps: int = 0
     atoms: int = 0
@@ -44,25 +45,39 @@ class Series:
         return self.error is None and bool(self.loop)
 
     def summary(self) -> dict[str, object]:
-        d = {"variant": self.variant, "np": self.np, "steps": self.steps, "atoms": self.atoms,
-             "reps": len(self.loop), "neigh_builds": self.neigh_builds,
-             "neighbors": self.neighbors, "imbalance": self.imbalance, "error": self.error}
+        d = {
+            "variant": self.variant,
+            "np": self.np,
+            "steps": self.steps,
+            "atoms": self.atoms,
+            "reps": len(self.loop),
+            "neigh_builds": self.neigh_builds,
+            "neighbors": self.neighbors,
+            "imbalance": self.imbalance,
+            "error": self.error,
+        }
         if self.ok:
-            d.update(loop_min=min(self.loop), loop_median=statistics.median(self.loop),
-                     cpu_min=min(self.cpu), cpu_median=statistics.median(self.cpu),
-                     us_per_atom_step=1e6 * min(self.loop) * self.np / max(self.steps * self.atoms, 1),
-                     parts_median={k: statistics.median(p.get(k, 0.0) for p in self.parts)
-                                   for k in self.parts[0]})
+            d.update(
+                loop_min=min(self.loop),
+                loop_median=statistics.median(self.loop),
+                cpu_min=min(self.cpu),
+                cpu_median=statistics.median(self.cpu),
+                us_per_atom_step=1e6 * min(self.loop) * self.np / max(self.steps * self.atoms, 1),
+                parts_median={
+                    k: statistics.median(p.get(k, 0.0) for p in self.parts) for k in self.parts[0]
+                },
+            )
         return d
 
 
-def interleave(variants: Sequence[Variant], reps: int, workdir: Path,
-               desc: str = "runs") -> dict[str, Series]:
+def interleave(
+    variants: Sequence[Variant], reps: int, workdir: Path, desc: str = "runs"
+) -> dict[str, Series]:
     series = {v.name: Series(v.name, v.np) for v in variants}
     order = list(variants)
     with tqdm(total=reps * len(variants), desc=desc, unit="run", leave=False) as bar:
         for rep in range(reps):
-            for v in (order if rep % 2 == 0 else order[::-1]):
+            for v in order if rep % 2 == 0 else order[::-1]:
                 s = series[v.name]
                 bar.update(1)
                 if s.error is not None:
@@ -88,15 +103,23 @@ def _add(s: Series, r: RunResult) -> None:
 def ratio(num: Series, den: Series) -> dict[str, object]:
     """num/den wall-time ratio: per-repetition paired ratios (median, min) and min/min, med/med."""
     if not (num.ok and den.ok):
-        return {"num": num.variant, "den": den.variant,
-                "error": num.error or den.error or "no data"}
+        return {
+            "num": num.variant,
+            "den": den.variant,
+            "error": num.error or den.error or "no data",
+        }
     n = min(len(num.loop), len(den.loop))
     paired = [num.loop[i] / den.loop[i] for i in range(n)]
-    return {"num": num.variant, "den": den.variant, "reps": n,
-            "paired_median": statistics.median(paired), "paired_min": min(paired),
-            "paired_max": max(paired),
-            "min_over_min": min(num.loop) / min(den.loop),
-            "median_over_median": statistics.median(num.loop) / statistics.median(den.loop)}
+    return {
+        "num": num.variant,
+        "den": den.variant,
+        "reps": n,
+        "paired_median": statistics.median(paired),
+        "paired_min": min(paired),
+        "paired_max": max(paired),
+        "min_over_min": min(num.loop) / min(den.loop),
+        "median_over_median": statistics.median(num.loop) / statistics.median(den.loop),
+    }
 
 
 def as_dict(series: Mapping[str, Series]) -> dict[str, object]:

@@ -1,4 +1,5 @@
 """Result rows -> printed table, CSV and JSON."""
+
 from __future__ import annotations
 
 import csv
@@ -10,12 +11,21 @@ from typing import Iterable, Mapping
 COLUMNS = ["group", "scene", "quantity", "value", "unit", "detail"]
 
 
-def row(group: str, scene: str, quantity: str, value: float | None, unit: str = "",
-        detail: str = "") -> dict[str, object]:
-    return {"group": group, "scene": scene, "quantity": quantity,
-            "value": (None if value is None or (isinstance(value, float) and math.isnan(value))
-                      else float(value)),
-            "unit": unit, "detail": detail}
+def row(
+    group: str, scene: str, quantity: str, value: float | None, unit: str = "", detail: str = ""
+) -> dict[str, object]:
+    return {
+        "group": group,
+        "scene": scene,
+        "quantity": quantity,
+        "value": (
+            None
+            if value is None or (isinstance(value, float) and math.isnan(value))
+            else float(value)
+        ),
+        "unit": unit,
+        "detail": detail,
+    }
 
 
 def _fmt(v: object) -> str:
@@ -31,12 +41,24 @@ def _fmt(v: object) -> str:
 
 def table(rows: Iterable[Mapping[str, object]]) -> str:
     rows = list(rows)
-    cells = [[str(r["group"]), str(r["scene"]), str(r["quantity"]), _fmt(r["value"]),
-              str(r["unit"]), str(r["detail"])] for r in rows]
+    cells = [
+        [
+            str(r["group"]),
+            str(r["scene"]),
+            str(r["quantity"]),
+            _fmt(r["value"]),
+            str(r["unit"]),
+            str(r["detail"]),
+        ]
+        for r in rows
+    ]
     head = COLUMNS
     widths = [max([len(h)] + [len(c[i]) for c in cells]) for i, h in enumerate(head)]
     widths[-1] = min(widths[-1], 70)
-    line = lambda c: "  ".join(x.ljust(w) for x, w in zip(c, widths)).rstrip()
+
+    def line(c):
+        return "  ".join(x.ljust(w) for x, w in zip(c, widths)).rstrip()
+
     out = [line(head), line(["-" * w for w in widths])]
     out += [line(c) for c in cells]
     return "\n".join(out)
@@ -49,8 +71,9 @@ def write(out_dir: Path, rows: list[dict[str, object]], raw: Mapping[str, object
         w.writeheader()
         for r in rows:
             w.writerow({k: ("" if r[k] is None else r[k]) for k in COLUMNS})
-    (out_dir / "results.json").write_text(json.dumps({"rows": rows, "raw": raw}, indent=1,
-                                                     default=str))
+    (out_dir / "results.json").write_text(
+        json.dumps({"rows": rows, "raw": raw}, indent=1, default=str)
+    )
     (out_dir / "table.txt").write_text(table(rows) + "\n")
 
 
@@ -61,8 +84,15 @@ def markdown(rows: Iterable[Mapping[str, object]]) -> str:
     for r in rows:
         if r["group"] != group:
             group = r["group"]
-            out += ["", f"### {group}", "", "| scene | quantity | value | unit | detail |",
-                    "|---|---|---|---|---|"]
+            out += [
+                "",
+                f"### {group}",
+                "",
+                "| scene | quantity | value | unit | detail |",
+                "|---|---|---|---|---|",
+            ]
         detail = str(r["detail"]).replace("|", "/")
-        out.append(f"| {r['scene']} | {r['quantity']} | {_fmt(r['value'])} | {r['unit']} | {detail} |")
+        out.append(
+            f"| {r['scene']} | {r['quantity']} | {_fmt(r['value'])} | {r['unit']} | {detail} |"
+        )
     return "\n".join(out).lstrip() + "\n"

@@ -14,6 +14,7 @@ from the measured 1 -> 2 rank run (benchmarks/README.md states the value used).
 The bed is also rotated about the drum axis by a dynamic angle of repose to mimic the
 rotating state (the settled state is flat).
 """
+
 from __future__ import annotations
 
 import math
@@ -47,32 +48,45 @@ def read_state(path: Path) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
             if ln.endswith(f"{ax}lo {ax}hi"):
                 box[d] = [float(w[0]), float(w[1])]
     start = next(i for i, ln in enumerate(lines) if ln.strip().startswith("Atoms")) + 2
-    data = np.array([ln.split()[:7] for ln in lines[start:start + natoms]], dtype=float)
+    data = np.array([ln.split()[:7] for ln in lines[start : start + natoms]], dtype=float)
     return data[:, 4:7], 0.5 * data[:, 2], box
 
 
-def estimate(x: np.ndarray, r: np.ndarray, box: np.ndarray, grids: list[tuple[int, int, int]],
-             skin: float = 0.0005, tilt_deg: float = 30.0, c_ghost: float = 0.3,
-             mixed: bool = False, balanced: bool = False) -> list[GridEstimate]:
+def estimate(
+    x: np.ndarray,
+    r: np.ndarray,
+    box: np.ndarray,
+    grids: list[tuple[int, int, int]],
+    skin: float = 0.0005,
+    tilt_deg: float = 30.0,
+    c_ghost: float = 0.3,
+    mixed: bool = False,
+    balanced: bool = False,
+) -> list[GridEstimate]:
     """mixed=True: the cost field of a mixed bed, approximated by averaging the segregated state
     with its mirror image x -> -x (each particle counted twice with half weight).
     balanced=True: every cut axis of a P x 1 x Q grid cut at the quantiles of the particle count
     along it (its marginal), as fix balance/slab does for slabs (grids cut along y are skipped)."""
-    from scipy.spatial import cKDTree        # scipy: in the venv's test extras (postprocess[test])
+    from scipy.spatial import cKDTree  # scipy: in the venv's test extras (postprocess[test])
+
     rmax = float(r.max())
     tree = cKDTree(x)
     pairs = tree.query_pairs(2.0 * rmax + skin, output_type="ndarray")
     d = np.linalg.norm(x[pairs[:, 0]] - x[pairs[:, 1]], axis=1)
     keep = d <= r[pairs[:, 0]] + r[pairs[:, 1]] + skin
-    cost = np.bincount(pairs[keep, 0], minlength=len(x)) + np.bincount(pairs[keep, 1], minlength=len(x))
-    cost = cost.astype(float) + 1.0                 # + the particle's own integration
+    cost = np.bincount(pairs[keep, 0], minlength=len(x)) + np.bincount(
+        pairs[keep, 1], minlength=len(x)
+    )
+    cost = cost.astype(float) + 1.0  # + the particle's own integration
     weight = np.ones(len(x))
     if mixed:
         x = np.vstack([x, x * np.array([-1.0, 1.0, 1.0])])
         cost = np.r_[cost, cost] * 0.5
         weight = np.full(len(x), 0.5)
-    t = math.radians(tilt_deg)                      # the rotating bed's surface inclination
-    rot = np.array([[math.cos(t), 0.0, -math.sin(t)], [0.0, 1.0, 0.0], [math.sin(t), 0.0, math.cos(t)]])
+    t = math.radians(tilt_deg)  # the rotating bed's surface inclination
+    rot = np.array(
+        [[math.cos(t), 0.0, -math.sin(t)], [0.0, 1.0, 0.0], [math.sin(t), 0.0, math.cos(t)]]
+    )
     x = x @ rot.T
     cut = 2.0 * rmax + skin
     out = []
@@ -83,7 +97,10 @@ def estimate(x: np.ndarray, r: np.ndarray, box: np.ndarray, grids: list[tuple[in
                 continue
             for k in (0, 2):
                 edges[k] = quantile_edges(x[:, k], weight, g[k], box[k])
-        idx = [np.clip(np.searchsorted(edges[k], x[:, k], side="right") - 1, 0, g[k] - 1) for k in range(3)]
+        idx = [
+            np.clip(np.searchsorted(edges[k], x[:, k], side="right") - 1, 0, g[k] - 1)
+            for k in range(3)
+        ]
         rank = (idx[0] * g[1] + idx[1]) * g[2] + idx[2]
         P = g[0] * g[1] * g[2]
         work = np.bincount(rank, weights=cost, minlength=P)
@@ -94,7 +111,9 @@ def estimate(x: np.ndarray, r: np.ndarray, box: np.ndarray, grids: list[tuple[in
                 continue
             for e in edges[k][1:-1]:
                 near = np.abs(x[:, k] - e) < cut
-                ghosts += np.bincount(rank[near], weights=weight[near], minlength=P)  # sent to the neighbour
+                ghosts += np.bincount(
+                    rank[near], weights=weight[near], minlength=P
+                )  # sent to the neighbour
         imb = float(work.max() / work.mean())
         lm = int(local.max())
         gm = int(ghosts.max())
@@ -118,12 +137,16 @@ def work_median_x(x: np.ndarray, r: np.ndarray, skin: float = 0.0005) -> float:
     """x position that splits the pair-work proxy (neighbours within r_i + r_j + skin, + 1 per
     particle) into two equal halves."""
     from scipy.spatial import cKDTree
+
     tree = cKDTree(x)
     pairs = tree.query_pairs(2.0 * float(r.max()) + skin, output_type="ndarray")
     d = np.linalg.norm(x[pairs[:, 0]] - x[pairs[:, 1]], axis=1)
     keep = d <= r[pairs[:, 0]] + r[pairs[:, 1]] + skin
-    cost = (np.bincount(pairs[keep, 0], minlength=len(x))
-            + np.bincount(pairs[keep, 1], minlength=len(x)) + 1.0)
+    cost = (
+        np.bincount(pairs[keep, 0], minlength=len(x))
+        + np.bincount(pairs[keep, 1], minlength=len(x))
+        + 1.0
+    )
     order = np.argsort(x[:, 0])
     c = np.cumsum(cost[order])
     return float(x[order[np.searchsorted(c, 0.5 * c[-1])], 0])

@@ -7,6 +7,7 @@
         of rotation is turned into a data file.
 * full  the paper's full drum from a settled case run: benchkit/fulldrum.py.
 """
+
 from __future__ import annotations
 
 import subprocess
@@ -25,8 +26,12 @@ def bed_state(cache: Path, n_large: int, t_settle: float) -> Path:
     state = cache / f"bed_L{n_large}_t{t_settle:g}.data"
     if not state.exists():
         tmp = state.with_suffix(".tmp")
-        run_scene(SCENES / "bed_make.in", {"state": tmp, "N_large": n_large, "t_settle": t_settle},
-                  cache / f"make_{state.stem}", parse=False)
+        run_scene(
+            SCENES / "bed_make.in",
+            {"state": tmp, "N_large": n_large, "t_settle": t_settle},
+            cache / f"make_{state.stem}",
+            parse=False,
+        )
         tmp.rename(state)
     return state
 
@@ -40,9 +45,20 @@ def drum_mesh(cache: Path, diameter: float) -> Path:
     out = cache / "meshes" / name
     if not out.exists():
         out.parent.mkdir(parents=True, exist_ok=True)
-        subprocess.run([sys.executable, str(REPO / "meshes" / "make_drum_mesh.py"),
-                        "--diameter", str(diameter), "--thickness", str(DRUM_THICKNESS),
-                        "-o", str(out)], check=True, capture_output=True)
+        subprocess.run(
+            [
+                sys.executable,
+                str(REPO / "meshes" / "make_drum_mesh.py"),
+                "--diameter",
+                str(diameter),
+                "--thickness",
+                str(DRUM_THICKNESS),
+                "-o",
+                str(out),
+            ],
+            check=True,
+            capture_output=True,
+        )
     return out
 
 
@@ -50,6 +66,7 @@ def preset_values(preset: str = "demo") -> dict[str, float]:
     """D [m] and steps_per_tc of a case preset (cases/include/preset_<name>.in), defaults of
     cases/drum_common.in where the preset does not set them."""
     import re
+
     text = (REPO / "cases" / "include" / f"preset_{preset}.in").read_text()
     vals = {"D": 0.5, "steps_per_tc": 20.0}
     for name in vals:
@@ -66,10 +83,18 @@ def demo_state(cache: Path, preset: str = "demo") -> Path:
         return state
     mesh = drum_mesh(cache, diameter)
     rundir = cache / f"case_{preset}"
-    run_scene(REPO / "cases" / "drum_dry.in",
-              {"preset": preset, "revolutions": 0, "rundir": rundir, "meshdir": mesh.parent,
-               "overwrite": 1},  # a folder left by an earlier attempt is replaced
-              cache / f"make_{preset}", parse=False)
+    run_scene(
+        REPO / "cases" / "drum_dry.in",
+        {
+            "preset": preset,
+            "revolutions": 0,
+            "rundir": rundir,
+            "meshdir": mesh.parent,
+            "overwrite": 1,
+        },  # a folder left by an earlier attempt is replaced
+        cache / f"make_{preset}",
+        parse=False,
+    )
     dump = rundir / "particles_0.dump"
     write_data_from_dump(dump, state)
     return state
@@ -84,13 +109,21 @@ def read_dump(path: Path) -> tuple[np.ndarray, np.ndarray, list[str]]:
     box = np.array([[float(v) for v in lines[j + 1 + d].split()[:2]] for d in range(3)])
     k = next(k for k, ln in enumerate(lines) if ln.startswith("ITEM: ATOMS"))
     cols = lines[k].split()[2:]
-    data = np.loadtxt(lines[k + 1:k + 1 + n], ndmin=2)
+    data = np.loadtxt(lines[k + 1 : k + 1 + n], ndmin=2)
     return box, data, cols
 
 
-def write_data(path: Path, box: np.ndarray, ids: np.ndarray, types: np.ndarray,
-               radius: np.ndarray, x: np.ndarray, v: np.ndarray, density: float = 2500.0,
-               ntypes: int = 3) -> None:
+def write_data(
+    path: Path,
+    box: np.ndarray,
+    ids: np.ndarray,
+    types: np.ndarray,
+    radius: np.ndarray,
+    x: np.ndarray,
+    v: np.ndarray,
+    density: float = 2500.0,
+    ntypes: int = 3,
+) -> None:
     """LAMMPS data file for atom_style granular (type 3 = walls, no atoms)."""
     n = len(ids)
     with open(path, "w") as f:
@@ -109,6 +142,12 @@ def write_data(path: Path, box: np.ndarray, ids: np.ndarray, types: np.ndarray,
 def write_data_from_dump(dump: Path, state: Path) -> None:
     box, data, cols = read_dump(dump)
     c = {name: i for i, name in enumerate(cols)}
-    write_data(state, box, data[:, c["id"]].astype(int), data[:, c["type"]].astype(int),
-               data[:, c["radius"]], data[:, [c["x"], c["y"], c["z"]]],
-               data[:, [c["vx"], c["vy"], c["vz"]]])
+    write_data(
+        state,
+        box,
+        data[:, c["id"]].astype(int),
+        data[:, c["type"]].astype(int),
+        data[:, c["radius"]],
+        data[:, [c["x"], c["y"], c["z"]]],
+        data[:, [c["vx"], c["vy"], c["vz"]]],
+    )

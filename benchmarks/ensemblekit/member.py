@@ -10,6 +10,7 @@ finished result belongs to a killed attempt and is removed before the member run
 
 from __future__ import annotations
 
+import contextlib
 import csv
 import ctypes
 import hashlib
@@ -86,7 +87,8 @@ def summary(res: dict) -> str:
         return f"FAILED ({res.get('error', '')})"
     return (
         f"complete: {res['wall_s'] / 60:.1f} min wall, {res['cpu_s'] / 60:.1f} min CPU, "
-        f"{res['rotation_steps']} rotation steps, S last {res['S_last']:.4f}, commit {res['commit']}"
+        f"{res['rotation_steps']} rotation steps, S last {res['S_last']:.4f}, "
+        f"commit {res['commit']}"
     )
 
 
@@ -138,10 +140,8 @@ def command(member: Member, study: Study, frozen: Frozen, rundir: Path, nice: in
 def _die_with_parent() -> None:
     """Child side: SIGTERM when the runner dies (Linux prctl PR_SET_PDEATHSIG), so that a killed
     runner never leaves a LIGGGHTS process writing into a run folder."""
-    try:
+    with contextlib.suppress(OSError):
         ctypes.CDLL("libc.so.6", use_errno=True).prctl(1, signal.SIGTERM)
-    except OSError:
-        pass
 
 
 def run_liggghts(
@@ -195,21 +195,21 @@ def parse_run_log(text: str) -> dict:
     """What the result needs from log.liggghts (drum print lines, check line, loop times)."""
     out: dict = {"done": "drum: done" in text}
     lines = text.splitlines()
-    for l in lines:
+    for ln in lines:
         for key, rx, conv in (
             ("kn", _KN, float),
             ("counts", _COUNTS, str),
             ("phi_reached", _PHI, float),
             ("fill_reached", _FILL, float),
         ):
-            m = rx.match(l)
+            m = rx.match(ln)
             if m:
                 out[key] = (
                     [float(g) if key != "counts" else g for g in m.groups()]
                     if key in ("kn", "counts")
                     else conv(m.group(1))
                 )
-    checks = [l for l in lines if _CHECK.match(l)]
+    checks = [ln for ln in lines if _CHECK.match(ln)]
     if checks:
         m = _CHECK.match(checks[-1])
         out["check_line"] = checks[-1]

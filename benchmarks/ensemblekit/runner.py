@@ -210,7 +210,8 @@ def run_member(
     ran = _finished_run(rundir, frozen)
     if ran is not None:
         log(
-            f"{m.name}: LIGGGHTS run finished earlier ({rundir / 'run.json'}); collecting its result"
+            f"{m.name}: LIGGGHTS run finished earlier ({rundir / 'run.json'}); "
+            "collecting its result"
         )
         res = _collect(
             m, study, frozen, rundir, resdir, ran["wall_s"], ran["cpu_s"], ran["command"]
@@ -234,7 +235,8 @@ def run_member(
             else f", member ETA {elapsed * (study.revolutions / rev - 1.0) / 60:.0f} min"
         )
         log(
-            f"{m.name}: rotation {rev:.3f}/{study.revolutions:g} rev (last dump), {elapsed / 60:.1f} min{left}"
+            f"{m.name}: rotation {rev:.3f}/{study.revolutions:g} rev (last dump), "
+            f"{elapsed / 60:.1f} min{left}"
         )
 
     rc, wall, cpu = run_liggghts(cmd, paths.runs, screen, tick, tick_s)
@@ -244,7 +246,7 @@ def run_member(
         )
     if rc != 0:
         text = screen.read_text(errors="replace")
-        err = next((l for l in text.splitlines() if l.startswith("ERROR")), f"exit status {rc}")
+        err = next((ln for ln in text.splitlines() if ln.startswith("ERROR")), f"exit status {rc}")
         resdir.mkdir(parents=True, exist_ok=True)
         res = {
             "member": m.name,
@@ -344,6 +346,7 @@ def _check_same_build(m: Member, frozen: Frozen, members: list[Member], paths: P
         if res and res.get("binary_sha256") not in (None, frozen.binary_sha256):
             raise StudyError(
                 f"{m.name}: finished member {other.name} ran with binary sha256 "
-                f"{res['binary_sha256'][:12]}..., this run would use {frozen.binary_sha256[:12]}...; "
+                f"{res['binary_sha256'][:12]}..., "
+                f"this run would use {frozen.binary_sha256[:12]}...; "
                 "an ensemble uses one binary per case (start a new study name instead)"
             )

@@ -69,7 +69,8 @@ def z_null(k_ref: int, k: int) -> float:
     """RMS of z(t) expected when the setting is the reference setting itself (no systematic
     difference), members independent and normal: z = |d| / SE_ref with d ~ N(0, sigma^2 (1/k +
     1/k_ref)) and SE_ref^2 = sigma^2 chi^2_(k_ref-1) / ((k_ref - 1) k_ref), so
-    E[z^2] = (1 + k_ref/k) (k_ref - 1)/(k_ref - 3)  (E[1/chi^2_nu] = 1/(nu - 2)); 4 for k = k_ref = 5.
+    E[z^2] = (1 + k_ref/k) (k_ref - 1)/(k_ref - 3)  (E[1/chi^2_nu] = 1/(nu - 2)); 4 for
+    k = k_ref = 5.
     Correlation between frames changes the spread of z_rms, not E[z_rms^2]."""
     if k_ref <= 3 or k < 1:
         return math.nan

@@ -26,8 +26,8 @@ def damping_ratio(restitution: float) -> float:
     """zeta of the linear spring-dashpot with restitution e (0 < e <= 1)."""
     if not 0.0 < restitution <= 1.0:
         raise ValueError(f"restitution must be in (0, 1], got {restitution}")
-    l = math.log(restitution)
-    return -l / math.sqrt(math.pi**2 + l * l)
+    log_e = math.log(restitution)
+    return -log_e / math.sqrt(math.pi**2 + log_e * log_e)
 
 
 def steps_per_contact_time(fraction: float, restitution: float) -> float:
@@ -42,7 +42,8 @@ def restitution_error_range(
     fraction: float, restitution: float, phases: int = 41
 ) -> tuple[float, float]:
     """(min, max) of e_numerical / e - 1 of one collision over `phases` onset phases, from the
-    velocity-Verlet collision of benchmarks/verlet_collision_error.py (docs/stability.md, "Why 0.2")."""
+    velocity-Verlet collision of benchmarks/verlet_collision_error.py (docs/stability.md,
+    "Why 0.2")."""
     sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
     from verlet_collision_error import collision
 

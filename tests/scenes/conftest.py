@@ -5,6 +5,7 @@ Fixture ``run_liggghts(script, vars=..., np=1)`` runs ``$LIGGGHTS_BIN -in script
 :class:`LiggghtsRun` with the working directory, the screen output and the values printed as
 ``RESULT name=value`` lines. A failed run raises with the end of its output.
 """
+
 from __future__ import annotations
 
 import os
@@ -47,10 +48,17 @@ def _mpi_env() -> dict[str, str]:
 def run_liggghts(tmp_path: Path) -> Callable[..., LiggghtsRun]:
     binary = liggghts_binary()
     if not binary.exists():
-        raise FileNotFoundError(f"LIGGGHTS binary {binary} not found: run `make build` or set LIGGGHTS_BIN")
+        raise FileNotFoundError(
+            f"LIGGGHTS binary {binary} not found: run `make build` or set LIGGGHTS_BIN"
+        )
 
-    def run(script: Path | str, vars: Mapping[str, object] | None = None, np: int = 1,
-            timeout: float = 600, subdir: str = "run") -> LiggghtsRun:
+    def run(
+        script: Path | str,
+        vars: Mapping[str, object] | None = None,
+        np: int = 1,
+        timeout: float = 600,
+        subdir: str = "run",
+    ) -> LiggghtsRun:
         workdir = tmp_path / subdir
         workdir.mkdir(parents=True, exist_ok=False)
         cmd = [str(binary), "-echo", "none", "-in", str(Path(script).resolve())]
@@ -61,9 +69,15 @@ def run_liggghts(tmp_path: Path) -> Callable[..., LiggghtsRun]:
             if mpirun is None:
                 raise FileNotFoundError("mpirun not found: install openmpi-bin (make deps)")
             cmd = [mpirun, "-np", str(np)] + cmd
-        proc = subprocess.run(cmd, cwd=workdir, env=_mpi_env(), capture_output=True, text=True,
-                              errors="replace",  # LIGGGHTS prints a non-UTF-8 line after ERROR
-                              timeout=timeout)
+        proc = subprocess.run(
+            cmd,
+            cwd=workdir,
+            env=_mpi_env(),
+            capture_output=True,
+            text=True,
+            errors="replace",  # LIGGGHTS prints a non-UTF-8 line after ERROR
+            timeout=timeout,
+        )
         out = proc.stdout + proc.stderr
         if proc.returncode != 0 or "ERROR" in out:
             tail = "\n".join(out.splitlines()[-40:])

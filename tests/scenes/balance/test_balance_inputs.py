@@ -1,6 +1,7 @@
 """Bad input to fix balance/slab stops with a message that names the argument and what is
 allowed (docs/drum-cases.md "MPI"); the physics of the fix is tested in
 tests/scenes/lsd/test_lsd_scenes.py (bed on 1 vs 2 ranks) and tests/scenes/drum."""
+
 from __future__ import annotations
 
 from pathlib import Path
@@ -23,10 +24,22 @@ CASES = [
     ("negative Nfreq", "* * *", 1, "-5 1.05", ["Nfreq", ">= 0"]),
     ("Nfreq not an integer", "* * *", 1, "1e3 1.05", ["Nfreq", "integer"]),
     ("thresh below one", "* * *", 1, "1000 0.9", ["thresh", ">= 1.0"]),
-    ("unknown keyword", "* * *", 1, "1000 1.05 weight atoms", ["unknown keyword 'weight'", "pair_cost"]),
+    (
+        "unknown keyword",
+        "* * *",
+        1,
+        "1000 1.05 weight atoms",
+        ["unknown keyword 'weight'", "pair_cost"],
+    ),
     ("bad axis", "* * *", 1, "1000 1.05 axis w", ["axis must be x, y or z"]),
     ("negative mesh cost", "* * *", 1, "1000 1.05 mesh_cost -1", ["mesh_cost", ">= 0"]),
-    ("axis against the grid", "1 2 1", 2, "1000 1.05 axis x", ["axis x given", "1 2 1", "cuts along y"]),
+    (
+        "axis against the grid",
+        "1 2 1",
+        2,
+        "1000 1.05 axis x",
+        ["axis x given", "1 2 1", "cuts along y"],
+    ),
 ]
 
 

@@ -1,5 +1,6 @@
 """Smoke test of the benchmark command: `benchmarks/run.py --quick` completes and writes a
 well-formed table. Timings are not checked here (they belong in benchmarks/README.md)."""
+
 from __future__ import annotations
 
 import csv
@@ -22,23 +23,33 @@ def quick_run(tmp_path_factory: pytest.TempPathFactory) -> Path:
     if not BINARY.exists():
         raise FileNotFoundError(f"{BINARY} not found: run `make build` or set LIGGGHTS_BIN")
     out = tmp_path_factory.mktemp("bench")
-    proc = subprocess.run([sys.executable, str(RUN), "--quick", "--out", str(out)],
-                          cwd=REPO, capture_output=True, text=True, timeout=600)
+    proc = subprocess.run(
+        [sys.executable, str(RUN), "--quick", "--out", str(out)],
+        cwd=REPO,
+        capture_output=True,
+        text=True,
+        timeout=600,
+    )
     assert proc.returncode == 0, proc.stdout[-2000:] + proc.stderr[-2000:]
     return out
 
 
 def test_help_lists_the_groups() -> None:
-    proc = subprocess.run([sys.executable, str(RUN), "--help"], capture_output=True, text=True,
-                          timeout=60)
+    proc = subprocess.run(
+        [sys.executable, str(RUN), "--help"], capture_output=True, text=True, timeout=60
+    )
     assert proc.returncode == 0
     for word in ("--quick", "--out", "--groups", "models", "callgrind", "mpi", "full"):
         assert word in proc.stdout
 
 
 def test_unknown_group_is_rejected() -> None:
-    proc = subprocess.run([sys.executable, str(RUN), "--groups", "nonsense"],
-                          capture_output=True, text=True, timeout=60)
+    proc = subprocess.run(
+        [sys.executable, str(RUN), "--groups", "nonsense"],
+        capture_output=True,
+        text=True,
+        timeout=60,
+    )
     assert proc.returncode != 0
     assert "nonsense" in proc.stderr
 
@@ -53,7 +64,7 @@ def test_csv_table_is_well_formed(quick_run: Path) -> None:
         assert r["group"] in {"models", "mpi"}
         assert r["quantity"]
         if r["value"]:
-            float(r["value"])                      # a number where there is a value
+            float(r["value"])  # a number where there is a value
     # the dry comparison of the same scene, same binary, same steps is present and measured
     dry = [r for r in rows if r["quantity"].startswith("dry lsd / stock")]
     assert len(dry) == 1 and dry[0]["value"] and float(dry[0]["value"]) > 0.0

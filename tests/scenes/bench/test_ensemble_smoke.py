@@ -106,7 +106,7 @@ def test_members_run_at_the_requested_fraction_of_the_critical_step(study: Path)
 
 def test_aggregates_list_every_setting_with_the_reference_first(study: Path) -> None:
     lines = (study / "results" / "smoke" / "dry_settings.csv").read_text().splitlines()
-    assert [l.split(",")[1] for l in lines[1:]] == ["f0.2_k1", "f0.3_k1"]
+    assert [ln.split(",")[1] for ln in lines[1:]] == ["f0.2_k1", "f0.3_k1"]
     assert (study / "fig" / "ensemble_smoke_dry.png").stat().st_size > 10_000
 
 

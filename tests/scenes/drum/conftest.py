@@ -2,20 +2,21 @@
 
 Each case (dry, wet) runs once per test session under `mpirun -np 2` in a temporary directory
 (never in the repository); the dry run has the drum STL as walls (turned by move/mesh), the wet
-run the primitive walls (the cases' default), so both wall kinds are covered.  Binary: $LIGGGHTS_BIN (default build/liggghts); contact models:
-$DRUM_TEST_MODEL (default lsd, the pack's models; `stock` = Debian's stock models).
+run the primitive walls (the cases' default), so both wall kinds are covered.  Binary:
+$LIGGGHTS_BIN (default build/liggghts); contact models: $DRUM_TEST_MODEL (default lsd, the pack's
+models; `stock` = Debian's stock models).
 """
+
 from __future__ import annotations
 
 import os
 from dataclasses import dataclass
 from pathlib import Path
 
-import pytest
-
 import drum_outputs as do
-
+import pytest
 from drum_outputs import PRESET
+
 NP_RANKS = 2
 
 

@@ -4,6 +4,7 @@ Nothing here calls the pack's code: the expectations (drum radius, rotation peri
 counts) are recomputed from the scaling rules written in docs/drum-cases.md, and the measured
 quantities (fill fraction, mesh angle) are computed from the raw dump files.
 """
+
 from __future__ import annotations
 
 import math
@@ -44,8 +45,10 @@ def expected_counts(diameter: float, fill: float, phi: float) -> tuple[int, int]
     """(N_small, N_large): equal solid volumes filling `fill` of the drum at packing `phi`."""
     v_drum = math.pi * (0.5 * diameter) ** 2 * THICKNESS
     v_species = 0.5 * fill * phi * v_drum
-    return (round(v_species / (math.pi / 6.0 * D_SMALL**3)),
-            round(v_species / (math.pi / 6.0 * D_LARGE**3)))
+    return (
+        round(v_species / (math.pi / 6.0 * D_SMALL**3)),
+        round(v_species / (math.pi / 6.0 * D_LARGE**3)),
+    )
 
 
 def preset_value(preset: str, name: str) -> float:
@@ -75,7 +78,7 @@ def read_dump(path: Path) -> Frame:
     n = int(lines[3])
     header = lines[8].split()
     columns = header[2:]
-    body = lines[9:9 + n]
+    body = lines[9 : 9 + n]
     data = np.array([ln.split() for ln in body], dtype=float).reshape(n, len(columns))
     return Frame(step, columns, data)
 
@@ -99,10 +102,10 @@ def read_mesh_vtk(path: Path) -> tuple[np.ndarray, np.ndarray]:
     tokens = path.read_text().split()
     i = tokens.index("POINTS")
     npts = int(tokens[i + 1])
-    pts = np.array(tokens[i + 3:i + 3 + 3 * npts], dtype=float).reshape(npts, 3)
+    pts = np.array(tokens[i + 3 : i + 3 + 3 * npts], dtype=float).reshape(npts, 3)
     j = tokens.index("meshid")
     nel = int(tokens[j + 2])
-    ids = np.array(tokens[j + 4:j + 4 + nel], dtype=np.int64)
+    ids = np.array(tokens[j + 4 : j + 4 + nel], dtype=np.int64)
     if npts != 3 * nel:
         raise ValueError(f"{path}: {npts} points for {nel} triangles")
     tri = pts.reshape(nel, 3, 3)
@@ -117,16 +120,22 @@ def log_timestep(log: Path) -> float:
     return float(m[-1])
 
 
-def fill_fraction(frame: Frame, radius: float, thickness: float = THICKNESS,
-                  h: float = 2.5e-4, band: float = 2.0e-3, ny: int = 24) -> float:
+def fill_fraction(
+    frame: Frame,
+    radius: float,
+    thickness: float = THICKNESS,
+    h: float = 2.5e-4,
+    band: float = 2.0e-3,
+    ny: int = 24,
+) -> float:
     """Fill fraction of a settled bed: the drum cross-section below the free surface / pi R^2.
 
     The solid indicator is sampled on an x-z grid of spacing h times ny planes across the
     thickness (a point is solid if it lies inside any sphere).  In vertical bands of width
     `band` the solid fraction profile phi(z) is smoothed over one large diameter; the surface
     of the band is the highest z where phi >= phi_bulk / 2 (phi_bulk: mean solid fraction
-    below z = -R/2, one large diameter away from the shell).  Everything in the drum below that surface is bed, so the wall gaps
-    count as bed (as they do in a drum's fill fraction)."""
+    below z = -R/2, one large diameter away from the shell).  Everything in the drum below that
+    surface is bed, so the wall gaps count as bed (as they do in a drum's fill fraction)."""
     x, y, z = frame.col("x"), frame.col("y"), frame.col("z")
     r = frame.col("radius")
     pos = np.column_stack((x, y, z))
@@ -134,9 +143,10 @@ def fill_fraction(frame: Frame, radius: float, thickness: float = THICKNESS,
     gx = np.arange(-radius + 0.5 * h, radius, h)
     gy = (np.arange(ny) + 0.5) / ny * thickness - 0.5 * thickness
     X, Z = np.meshgrid(gx, gx, indexing="ij")
-    inside = X**2 + Z**2 < radius**2
-    pts = np.column_stack((np.repeat(X[inside], ny), np.tile(gy, inside.sum()),
-                           np.repeat(Z[inside], ny)))
+    inside = radius**2 > X**2 + Z**2
+    pts = np.column_stack(
+        (np.repeat(X[inside], ny), np.tile(gy, inside.sum()), np.repeat(Z[inside], ny))
+    )
     dist, idx = tree.query(pts, k=4, distance_upper_bound=r.max())
     ok = idx < len(r)
     rr = np.zeros_like(dist)
@@ -144,7 +154,7 @@ def fill_fraction(frame: Frame, radius: float, thickness: float = THICKNESS,
     solid = np.any(ok & (dist < rr), axis=1).reshape(-1, ny).mean(axis=1)
     phi = np.full(X.shape, np.nan)
     phi[inside] = solid
-    deep = inside & (Z < -0.5 * radius) & (X**2 + Z**2 < (radius - D_LARGE) ** 2)
+    deep = inside & (-0.5 * radius > Z) & ((radius - D_LARGE) ** 2 > X**2 + Z**2)
     phi_bulk = float(np.mean(phi[deep]))  # mean solid fraction of the lower bed
 
     nb = max(1, int(round(2 * radius / band)))
@@ -161,7 +171,8 @@ def fill_fraction(frame: Frame, radius: float, thickness: float = THICKNESS,
         valid = n_in > 0
         p = np.where(valid, np.nansum(block, axis=0) / np.maximum(n_in, 1), 0.0)  # band mean
         smooth = np.convolve(p, kernel, mode="same") / np.maximum(
-            np.convolve(valid.astype(float), kernel, mode="same"), 1e-12)
+            np.convolve(valid.astype(float), kernel, mode="same"), 1e-12
+        )
         above = np.nonzero(valid & (smooth >= 0.5 * phi_bulk))[0]
         if len(above) == 0:
             continue
@@ -196,17 +207,44 @@ def walls_of(case: str, model: str) -> str:
     return "mesh" if model == "stock" else WALLS[case]
 
 
-def run_case(case: str, preset: str, workdir: Path, np_ranks: int, model: str,
-             walls: str = "primitive", timeout: float = 900.0) -> tuple[Path, str]:
+def run_case(
+    case: str,
+    preset: str,
+    workdir: Path,
+    np_ranks: int,
+    model: str,
+    walls: str = "primitive",
+    timeout: float = 900.0,
+) -> tuple[Path, str]:
     """Run cases/<case>.in in `workdir` (not in the repo); return (run folder, screen output)."""
     binary = liggghts_binary()
     if not binary.exists():
         raise FileNotFoundError(f"LIGGGHTS binary {binary} not found: build it or set LIGGGHTS_BIN")
     workdir.mkdir(parents=True, exist_ok=True)
     rundir = workdir / f"{case}_{preset}"
-    cmd = [str(binary), "-in", str(CASES / f"{case}.in"), "-var", "preset", preset,
-           "-var", "casedir", str(CASES), "-var", "meshdir", str(MESHES),
-           "-var", "model", model, "-var", "walls", walls, "-var", "rundir", str(rundir)]
+    cmd = [
+        str(binary),
+        "-in",
+        str(CASES / f"{case}.in"),
+        "-var",
+        "preset",
+        preset,
+        "-var",
+        "casedir",
+        str(CASES),
+        "-var",
+        "meshdir",
+        str(MESHES),
+        "-var",
+        "model",
+        model,
+        "-var",
+        "walls",
+        walls,
+        "-var",
+        "rundir",
+        str(rundir),
+    ]
     if np_ranks > 1:
         mpirun = shutil.which("mpirun")
         if mpirun is None:
@@ -214,8 +252,9 @@ def run_case(case: str, preset: str, workdir: Path, np_ranks: int, model: str,
         cmd = [mpirun, "--allow-run-as-root", "-np", str(np_ranks)] + cmd
     # yield_when_idle: ranks do not busy-wait when the machine is shared (CI, laptops)
     env = dict(os.environ, OMPI_MCA_rmaps_base_oversubscribe="1", OMPI_MCA_mpi_yield_when_idle="1")
-    proc = subprocess.run(cmd, cwd=workdir, env=env, capture_output=True, text=True,
-                          timeout=timeout)
+    proc = subprocess.run(
+        cmd, cwd=workdir, env=env, capture_output=True, text=True, timeout=timeout
+    )
     out = proc.stdout + proc.stderr
     if proc.returncode != 0 or "ERROR" in out:
         tail = "\n".join(out.splitlines()[-30:])

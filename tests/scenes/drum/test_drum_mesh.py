@@ -1,5 +1,6 @@
 """meshes/make_drum_mesh.py and the committed drum STLs: closed surface, exact end plates,
 faceting error within the stated 1 % of a small particle's radius, committed files up to date."""
+
 from __future__ import annotations
 
 import importlib.util
@@ -7,10 +8,9 @@ import math
 import sys
 from collections import Counter
 
+import drum_outputs as do
 import numpy as np
 import pytest
-
-import drum_outputs as do
 
 _spec = importlib.util.spec_from_file_location("make_drum_mesh", do.MESHES / "make_drum_mesh.py")
 mdm = importlib.util.module_from_spec(_spec)
@@ -24,8 +24,9 @@ COMMITTED = {0.5: "drum_D500_L15.stl", 0.06: "drum_D60_L15.stl", 0.04: "drum_D40
 def read_binary_stl(path) -> np.ndarray:
     raw = path.read_bytes()
     n = int.from_bytes(raw[80:84], "little")
-    rec = np.frombuffer(raw[84:84 + 50 * n], dtype=[("n", "<f4", 3), ("v", "<f4", (3, 3)),
-                                                   ("a", "<u2")])
+    rec = np.frombuffer(
+        raw[84 : 84 + 50 * n], dtype=[("n", "<f4", 3), ("v", "<f4", (3, 3)), ("a", "<u2")]
+    )
     return rec["v"].astype(float)
 
 

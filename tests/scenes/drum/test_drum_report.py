@@ -5,25 +5,36 @@ left of the axis, which is a cell edge), so the paper's index is S0 = sqrt(a (1 
 solid-volume fraction of one species over the whole drum (docs/postprocessing.md); and every
 part of the report that the run folders support is written.
 """
+
 from __future__ import annotations
 
 import csv
 import math
 from pathlib import Path
 
+import drum_outputs as do
 import pytest
 
-import drum_outputs as do
 from drumpost.cli import main as drumpost
 
 
 def test_report_of_dry_and_wet_test_runs(tmp_path: Path, dry_run, wet_run) -> None:
     dry, wet = dry_run, wet_run
     out = tmp_path / "report"
-    assert drumpost(["report", str(dry.rundir), str(wet.rundir), "--labels", "dry,wet",
-                     "-o", str(out)]) == 0
-    for name in ("summary.md", "summary.html", "segregation.png", "segregation_dry.csv",
-                 "segregation_wet.csv", "checks.csv"):
+    assert (
+        drumpost(
+            ["report", str(dry.rundir), str(wet.rundir), "--labels", "dry,wet", "-o", str(out)]
+        )
+        == 0
+    )
+    for name in (
+        "summary.md",
+        "summary.html",
+        "segregation.png",
+        "segregation_dry.csv",
+        "segregation_wet.csv",
+        "checks.csv",
+    ):
         assert (out / name).is_file(), name
 
     for label, run in (("dry", dry), ("wet", wet)):

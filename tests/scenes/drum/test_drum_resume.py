@@ -7,6 +7,7 @@ a refused run must leave its folder byte-identical (SHA-256 of every file); ever
 one-line "drum: ERROR:" message that reaches a redirected stdout file and the log.  Runs use the
 `test` preset with short rotations (revolutions 0.006 = 3 checkpoints of 0.002 revolution).
 """
+
 from __future__ import annotations
 
 import hashlib
@@ -19,24 +20,49 @@ import subprocess
 import time
 from pathlib import Path
 
+import drum_outputs as do
 import numpy as np
 import pytest
 
-import drum_outputs as do
-
-REVS = "0.006"   # 3 checkpoints at 0.002 revolution (676 steps each)
+REVS = "0.006"  # 3 checkpoints at 0.002 revolution (676 steps each)
 CKPT = "0.002"
 
 
-def _cmd(case: str, rundir: Path, *extra: str, np_ranks: int = 1, casedir: bool = True,
-         preset: str = "test") -> list[str]:
-    cmd = [str(do.liggghts_binary()), "-in", str(do.CASES / f"{case}.in"), "-var", "preset", preset,
-           "-var", "rundir", str(rundir), "-var", "revolutions", REVS,
-           "-var", "checkpoint_every_rev", CKPT, *extra]
+def _cmd(
+    case: str,
+    rundir: Path,
+    *extra: str,
+    np_ranks: int = 1,
+    casedir: bool = True,
+    preset: str = "test",
+) -> list[str]:
+    cmd = [
+        str(do.liggghts_binary()),
+        "-in",
+        str(do.CASES / f"{case}.in"),
+        "-var",
+        "preset",
+        preset,
+        "-var",
+        "rundir",
+        str(rundir),
+        "-var",
+        "revolutions",
+        REVS,
+        "-var",
+        "checkpoint_every_rev",
+        CKPT,
+        *extra,
+    ]
     if casedir:
         cmd += ["-var", "casedir", str(do.CASES), "-var", "meshdir", str(do.MESHES)]
     if np_ranks > 1:
-        cmd = [shutil.which("mpirun") or "mpirun", "--allow-run-as-root", "-np", str(np_ranks)] + cmd
+        cmd = [
+            shutil.which("mpirun") or "mpirun",
+            "--allow-run-as-root",
+            "-np",
+            str(np_ranks),
+        ] + cmd
     return cmd
 
 
@@ -49,33 +75,45 @@ def _run(cmd: list[str], cwd: Path, timeout: float = 600) -> tuple[int, str]:
     cwd.mkdir(parents=True, exist_ok=True)
     out = cwd / "screen.txt"
     with out.open("w") as f:
-        rc = subprocess.run(cmd, cwd=cwd, env=_env(), stdout=f, stderr=subprocess.STDOUT,
-                            timeout=timeout).returncode
+        rc = subprocess.run(
+            cmd, cwd=cwd, env=_env(), stdout=f, stderr=subprocess.STDOUT, timeout=timeout
+        ).returncode
     return rc, out.read_text(errors="replace")
 
 
 def _ok(cmd: list[str], cwd: Path) -> str:
     rc, text = _run(cmd, cwd)
     if rc != 0 or "ERROR" in text:
-        raise RuntimeError(f"run failed (exit {rc}): {' '.join(cmd)}\n" + "\n".join(text.splitlines()[-30:]))
+        raise RuntimeError(
+            f"run failed (exit {rc}): {' '.join(cmd)}\n" + "\n".join(text.splitlines()[-30:])
+        )
     return text
 
 
 def _tree_hash(folder: Path) -> dict[str, str]:
     if not folder.exists():
         return {}
-    return {str(p.relative_to(folder)): hashlib.sha256(p.read_bytes()).hexdigest()
-            for p in sorted(folder.rglob("*")) if p.is_file()}
+    return {
+        str(p.relative_to(folder)): hashlib.sha256(p.read_bytes()).hexdigest()
+        for p in sorted(folder.rglob("*"))
+        if p.is_file()
+    }
 
 
 def _outputs(rundir: Path) -> dict[str, bytes]:
-    return {p.name: p.read_bytes() for p in sorted(rundir.iterdir())
-            if p.name.startswith(("particles_", "pairs_", "mesh_"))}
+    return {
+        p.name: p.read_bytes()
+        for p in sorted(rundir.iterdir())
+        if p.name.startswith(("particles_", "pairs_", "mesh_"))
+    }
 
 
 def _checkpoints(rundir: Path) -> list[int]:
-    return [int(ln.split()[2]) for ln in (rundir / "checkpoints.txt").read_text().splitlines()
-            if ln.startswith("checkpoint ")]
+    return [
+        int(ln.split()[2])
+        for ln in (rundir / "checkpoints.txt").read_text().splitlines()
+        if ln.startswith("checkpoint ")
+    ]
 
 
 def _bridges(pair_dump: Path) -> dict[tuple[int, int], float]:
@@ -112,8 +150,12 @@ def test_checkpoints_alternate_and_finish(run_a):
     n_ckpt, n_rot = round(float(CKPT) * period / dt), round(float(REVS) * period / dt)
     assert steps == [0, n_ckpt, 2 * n_ckpt, n_rot]
     files = [ln.split()[6] for ln in lines if ln.startswith("checkpoint ")]
-    assert files == ["settled.restart", "checkpoint.1.restart", "checkpoint.0.restart",
-                     "checkpoint.1.restart"]
+    assert files == [
+        "settled.restart",
+        "checkpoint.1.restart",
+        "checkpoint.0.restart",
+        "checkpoint.1.restart",
+    ]
     for ln in lines[-3:-1]:  # the two slot files hold the last two checkpoints, whole
         assert (rundir / ln.split()[6]).stat().st_size == int(ln.split()[8])
     assert lines[-1].split()[:3] == ["finished", "step", str(n_rot)]
@@ -128,8 +170,13 @@ def test_killed_run_resumes_bit_identical(run_a, tmp_path):
     exists in (b) with the same volume; the log has one 'resumed at step' segment line."""
     case, rundir_a = run_a
     rundir = tmp_path / "run"
-    proc = subprocess.Popen(_cmd(case, rundir), cwd=tmp_path, env=_env(),
-                            stdout=subprocess.DEVNULL, stderr=subprocess.STDOUT)
+    proc = subprocess.Popen(
+        _cmd(case, rundir),
+        cwd=tmp_path,
+        env=_env(),
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.STDOUT,
+    )
     deadline = time.time() + 600
     while time.time() < deadline and proc.poll() is None:
         marker = rundir / "checkpoints.txt"
@@ -171,7 +218,10 @@ def _cut_back(src: Path, dst: Path, keep_step: int, truncate_newest: bool) -> No
         kept.append(newer[0])
     (dst / "checkpoints.txt").write_text("\n".join(kept) + "\n")
     for p in dst.iterdir():
-        if p.name.startswith(("particles_", "pairs_", "mesh_")) and int(p.stem.split("_")[-1]) > keep_step:
+        if (
+            p.name.startswith(("particles_", "pairs_", "mesh_"))
+            and int(p.stem.split("_")[-1]) > keep_step
+        ):
             p.unlink()
 
 
@@ -198,12 +248,36 @@ def test_two_ranks_resume_matches(drum_run, tmp_path):
     steps = _checkpoints(src)
     rundir = tmp_path / "run"
     _cut_back(src, rundir, steps[1], truncate_newest=False)
-    cmd = [shutil.which("mpirun") or "mpirun", "--allow-run-as-root", "-np", "2",
-           str(do.liggghts_binary()), "-in", str(do.CASES / f"{drum_run.case}.in"),
-           "-var", "preset", "test", "-var", "rundir", str(rundir), "-var", "resume", "1",
-           "-var", "casedir", str(do.CASES), "-var", "meshdir", str(do.MESHES),
-           "-var", "model", os.environ.get("DRUM_TEST_MODEL", "lsd"),
-           "-var", "walls", do.walls_of(drum_run.case, os.environ.get("DRUM_TEST_MODEL", "lsd"))]
+    cmd = [
+        shutil.which("mpirun") or "mpirun",
+        "--allow-run-as-root",
+        "-np",
+        "2",
+        str(do.liggghts_binary()),
+        "-in",
+        str(do.CASES / f"{drum_run.case}.in"),
+        "-var",
+        "preset",
+        "test",
+        "-var",
+        "rundir",
+        str(rundir),
+        "-var",
+        "resume",
+        "1",
+        "-var",
+        "casedir",
+        str(do.CASES),
+        "-var",
+        "meshdir",
+        str(do.MESHES),
+        "-var",
+        "model",
+        os.environ.get("DRUM_TEST_MODEL", "lsd"),
+        "-var",
+        "walls",
+        do.walls_of(drum_run.case, os.environ.get("DRUM_TEST_MODEL", "lsd")),
+    ]
     _ok(cmd, tmp_path)
     parts = do.frames(src, "particles")
     assert [p.name for p in parts] == [p.name for p in do.frames(rundir, "particles")]
@@ -236,8 +310,11 @@ def test_resume_empty_folder_refused(tmp_path):
     rundir.mkdir()
     msg = _refused(_cmd("drum_dry", rundir, "-var", "resume", "1"), tmp_path / "cwd", rundir)
     assert "nothing to resume" in msg and "no run.params" in msg
-    msg = _refused(_cmd("drum_dry", tmp_path / "absent", "-var", "resume", "1"), tmp_path / "cwd2",
-                   tmp_path / "absent")
+    msg = _refused(
+        _cmd("drum_dry", tmp_path / "absent", "-var", "resume", "1"),
+        tmp_path / "cwd2",
+        tmp_path / "absent",
+    )
     assert "does not exist" in msg
     assert not (tmp_path / "absent").exists()
 
@@ -252,7 +329,9 @@ def test_resume_with_changed_parameter_refused(run_a, tmp_path):
     case, src = run_a
     rundir = tmp_path / "run"
     _cut_back(src, rundir, _checkpoints(src)[1], truncate_newest=False)
-    msg = _refused(_cmd(case, rundir, "-var", "resume", "1", "-var", "mu_s", "0.5"), tmp_path / "cwd", rundir)
+    msg = _refused(
+        _cmd(case, rundir, "-var", "resume", "1", "-var", "mu_s", "0.5"), tmp_path / "cwd", rundir
+    )
     assert "mu_s (run 0.35, now 0.5)" in msg
     # a value written differently but equal is the same parameter
     _ok(_cmd(case, rundir, "-var", "resume", "1", "-var", "mu_s", "0.350"), tmp_path / "cwd2")
@@ -265,8 +344,22 @@ def test_rerun_into_used_folder_refused_and_overwrite_starts_clean(run_a, tmp_pa
     msg = _refused(_cmd(case, rundir), tmp_path / "cwd", rundir)
     assert "is not empty" in msg and "-var overwrite 1" in msg and "-var resume 1" in msg
     # overwrite: the old outputs go; stopped early (bed not settled after 0.02 s) to stay cheap
-    rc, text = _run(_cmd(case, rundir, "-var", "overwrite", "1", "-var", "settle_max_s", "0.02",
-                         "-var", "mu_s", "0.5"), tmp_path / "cwd2")
+    rc, text = _run(
+        _cmd(
+            case,
+            rundir,
+            "-var",
+            "overwrite",
+            "1",
+            "-var",
+            "settle_max_s",
+            "0.02",
+            "-var",
+            "mu_s",
+            "0.5",
+        ),
+        tmp_path / "cwd2",
+    )
     assert rc != 0 and "drum: ERROR: bed not settled" in text
     assert not list(rundir.glob("particles_*")) and not (rundir / "checkpoints.txt").exists()
     assert "mu_s 0.5" in (rundir / "run.params").read_text().splitlines()
@@ -288,28 +381,38 @@ def test_negative_diameter_named(tmp_path):
 
 
 def test_missing_mesh_says_how_to_make_it(tmp_path):
-    msg = _refused(_cmd("drum_dry", tmp_path / "r", "-var", "D", "0.05", "-var", "walls", "mesh"),
-                   tmp_path, tmp_path / "r")
+    msg = _refused(
+        _cmd("drum_dry", tmp_path / "r", "-var", "D", "0.05", "-var", "walls", "mesh"),
+        tmp_path,
+        tmp_path / "r",
+    )
     assert "drum_D50_L15.stl" in msg and "make_drum_mesh.py --diameter 0.05" in msg
     assert not (tmp_path / "r").exists()
 
 
 def test_unknown_walls_named(tmp_path):
-    msg = _refused(_cmd("drum_dry", tmp_path / "r", "-var", "walls", "stl"), tmp_path, tmp_path / "r")
+    msg = _refused(
+        _cmd("drum_dry", tmp_path / "r", "-var", "walls", "stl"), tmp_path, tmp_path / "r"
+    )
     assert "walls = stl is unknown" in msg and "primitive" in msg and "mesh" in msg
     assert not (tmp_path / "r").exists()
 
 
 def test_stock_wet_on_primitive_walls_refused_with_the_way_out(tmp_path):
     # stock easo/capillary/viscous crashes on primitive walls in LIGGGHTS 3.8.0
-    msg = _refused(_cmd("drum_wet", tmp_path / "r", "-var", "model", "stock"), tmp_path, tmp_path / "r")
+    msg = _refused(
+        _cmd("drum_wet", tmp_path / "r", "-var", "model", "stock"), tmp_path, tmp_path / "r"
+    )
     assert "walls = primitive with model stock, wet" in msg and "-var walls mesh" in msg
     assert not (tmp_path / "r").exists()
 
 
 def test_paper_counts_switch_named(tmp_path):
-    msg = _refused(_cmd("drum_dry", tmp_path / "r", "-var", "paper_counts", "2", preset="full"),
-                   tmp_path, tmp_path / "r")
+    msg = _refused(
+        _cmd("drum_dry", tmp_path / "r", "-var", "paper_counts", "2", preset="full"),
+        tmp_path,
+        tmp_path / "r",
+    )
     assert "paper_counts = 2" in msg and "must be 1" in msg and "or 0" in msg
     assert not (tmp_path / "r").exists()
 
@@ -341,8 +444,10 @@ def test_timestep_check_runs_before_filling(tmp_path):
     """The wet run's time-step check runs before anything is inserted; at twice the viscosity it
     does not stop the run: the bridge's viscous force is implicit and has no check term (the
     model reports its c dt/m*)."""
-    rc, text = _run(_cmd("drum_wet", tmp_path / "r", "-var", "viscosity", "0.2",
-                         "-var", "revolutions", "0"), tmp_path)
+    rc, text = _run(
+        _cmd("drum_wet", tmp_path / "r", "-var", "viscosity", "0.2", "-var", "revolutions", "0"),
+        tmp_path,
+    )
     assert rc == 0, text[-2000:]
     check = text.find("check/timestep/lsd: dt =")
     inserted = text.find("drum: inserted")
@@ -358,11 +463,21 @@ def test_chain_killed_and_restarted_finishes_like_one_run(tmp_path):
     nothing."""
     rundir_a = _A.get("drum_dry")
     rundir = tmp_path / "run"
-    chain = ["sh", str(do.CASES / "drum_chain.sh"), str(do.CASES / "drum_dry.in"),
-             *_cmd("drum_dry", rundir)[3:]]
+    chain = [
+        "sh",
+        str(do.CASES / "drum_chain.sh"),
+        str(do.CASES / "drum_dry.in"),
+        *_cmd("drum_dry", rundir)[3:],
+    ]
     env = dict(_env(), LIGGGHTS_BIN=str(do.liggghts_binary()))
-    proc = subprocess.Popen(chain, cwd=tmp_path, env=env, stdout=subprocess.DEVNULL,
-                            stderr=subprocess.STDOUT, start_new_session=True)
+    proc = subprocess.Popen(
+        chain,
+        cwd=tmp_path,
+        env=env,
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.STDOUT,
+        start_new_session=True,
+    )
     deadline = time.time() + 600
     while time.time() < deadline and proc.poll() is None:
         if (rundir / "checkpoints.txt").exists() and len(_checkpoints(rundir)) >= 2:
@@ -389,8 +504,10 @@ def test_drum_too_small_for_the_counts_stops_with_the_message(tmp_path):
     """More beads than the half-drum holds: the insertion's message and a clean stop (exit 1,
     no 'Divide by 0' after it), on the redirected screen and in the run's log."""
     rundir = tmp_path / "r"
-    rc, text = _run(_cmd("drum_dry", rundir, "-var", "N_small", "2000", "-var", "fill_maxattempt", "50"),
-                    tmp_path)
+    rc, text = _run(
+        _cmd("drum_dry", rundir, "-var", "N_small", "2000", "-var", "fill_maxattempt", "50"),
+        tmp_path,
+    )
     assert rc != 0
     errors = _error_lines(text)
     assert len(errors) == 1 and "insertion did not place the exact particle counts" in errors[0]

@@ -4,15 +4,15 @@ Expectations are derived here from the paper's values and the scaling rules of
 docs/drum-cases.md, not from the run: drum radius, particle counts N_i = fill phi V / (2 v_i),
 rotation period T = 60 s sqrt(D / 0.5 m) (Froude number of the paper kept).
 """
+
 from __future__ import annotations
 
 import math
 import re
 
+import drum_outputs as do
 import numpy as np
 import pytest
-
-import drum_outputs as do
 from drum_outputs import PRESET
 
 D = do.preset_value(PRESET, "D")
@@ -162,24 +162,26 @@ def test_wet_bridges(wet_run):
         assert 0 <= wall_bridges <= 3 * len(counts)
 
 
-_BALANCE = re.compile(r"balance/slab: (\d+) slabs along x, first cut at (\S+) m, "
-                      r"work imbalance \(max/mean\) (\S+) -> (\S+)")
+_BALANCE = re.compile(
+    r"balance/slab: (\d+) slabs along x, first cut at (\S+) m, "
+    r"work imbalance \(max/mean\) (\S+) -> (\S+)"
+)
 
 
 def test_slab_balance_cuts_at_the_work_median(drum_run):
     """fix balance/slab (cases/drum_common.in) on the 2 ranks of the test runs: the work on the
     two sides of its last reported cut, recomputed here from the t = 0 particle and (mesh walls)
-    mesh dumps (1 per particle, 0.35 per mesh facet at its centre: the fix's default costs), is within its
-    threshold, where two equal slabs are far off at the segregated start; and the particles per
-    rank at the end of the run are even."""
+    mesh dumps (1 per particle, 0.35 per mesh facet at its centre: the fix's default costs), is
+    within its threshold, where two equal slabs are far off at the segregated start; and the
+    particles per rank at the end of the run are even."""
     lines = _BALANCE.findall(drum_run.output)
     assert lines, "no balance/slab report in the log"
-    n_slabs, cut, before, after = lines[-1]   # the setup of the rotation run
+    n_slabs, cut, before, after = lines[-1]  # the setup of the rotation run
     assert int(n_slabs) == 2
-    assert float(after) <= 1.05 + 1e-9       # balance_thresh of the cases
+    assert float(after) <= 1.05 + 1e-9  # balance_thresh of the cases
     first = _particle_frames(drum_run)[0]
     assert first.step == 0
-    meshes = do.frames(drum_run.rundir, "mesh")   # mesh walls only (primitive walls: none)
+    meshes = do.frames(drum_run.rundir, "mesh")  # mesh walls only (primitive walls: none)
     xm = do.read_mesh_vtk(meshes[0])[1][:, :, 0].mean(axis=1) if meshes else np.zeros(0)
     x = np.concatenate([first.col("x"), xm])
     w = np.concatenate([np.ones(len(first.col("x"))), np.full(len(xm), 0.35)])

@@ -2,14 +2,14 @@
 a simple-cubic lattice of 2 mm spheres (spacing 2 mm) inside the 40 mm drum up to a flat top.
 Its bed is everything below the lattice top z_top = z_c + r, so the fill fraction must equal
 the circular-segment area below z_top over pi R^2."""
+
 from __future__ import annotations
 
 import math
 
+import drum_outputs as do
 import numpy as np
 import pytest
-
-import drum_outputs as do
 
 
 def segment_area(radius: float, z: float) -> float:
@@ -23,7 +23,7 @@ def test_fill_of_lattice_bed(z_c):
     g = np.arange(-R, R + 1e-12, a)
     ys = np.arange(-0.006, 0.0061, a)
     X, Y, Z = np.meshgrid(g, ys, g, indexing="ij")
-    keep = (X**2 + Z**2 <= (R - r) ** 2) & (Z <= z_c + 1e-12)
+    keep = ((R - r) ** 2 >= X**2 + Z**2) & (z_c + 1e-12 >= Z)
     pos = np.column_stack((X[keep], Y[keep], Z[keep]))
     n = len(pos)
     data = np.column_stack((np.arange(1, n + 1), np.ones(n), np.full(n, r), pos))

@@ -5,6 +5,7 @@ Expected values are those of the damped linear oscillator m* x'' + gamma x' + k 
 (independent of the code): restitution e = exp(-pi zeta / sqrt(1 - zeta^2)) and contact time
 t_c = pi / (omega_0 sqrt(1 - zeta^2)), zeta = gamma / (2 sqrt(m* k)), omega_0 = sqrt(k / m*).
 """
+
 from __future__ import annotations
 
 import math
@@ -58,9 +59,17 @@ def test_pack_model_lsd_gives_input_restitution(run_liggghts, e_in: float, r2: f
 def test_stock_hooke_stiffness_from_same_binary(run_liggghts) -> None:
     r = 0.001
     meff = sphere_mass(r) / 2.0
-    gamman = 2000.0                       # 1/s; hooke/stiffness scales it by m*
-    run = run_liggghts(SCENE, {"normal": "hooke/stiffness", "tangential": "history",
-                                "rolling": "epsd2", "gamman": gamman, "kn": KN})
+    gamman = 2000.0  # 1/s; hooke/stiffness scales it by m*
+    run = run_liggghts(
+        SCENE,
+        {
+            "normal": "hooke/stiffness",
+            "tangential": "history",
+            "rolling": "epsd2",
+            "gamman": gamman,
+            "kn": KN,
+        },
+    )
     e, tc = measured(run)
     e_expected, tc_expected = oscillator(meff, meff * gamman)
     assert e == pytest.approx(e_expected, rel=2e-3)

@@ -1,6 +1,7 @@
 """Helpers for the lsd LIGGGHTS scenes: find and run the binary, write a plane STL, and the
 analytic quantities the scenes are compared with (derived from rigid-body mechanics and the
 damped linear oscillator, never from the code under test)."""
+
 from __future__ import annotations
 
 import math
@@ -21,8 +22,14 @@ def liggghts_bin() -> Path:
     return Path(os.environ.get("LIGGGHTS_BIN", REPO / "build" / "liggghts"))
 
 
-def run_scene(scene: str, variables: dict[str, object], cwd: Path, nprocs: int = 1,
-              expect_error: bool = False, timeout: float = 300.0) -> str:
+def run_scene(
+    scene: str,
+    variables: dict[str, object],
+    cwd: Path,
+    nprocs: int = 1,
+    expect_error: bool = False,
+    timeout: float = 300.0,
+) -> str:
     """Run tests/scenes/lsd/<scene> with -var k v for every item; return stdout+stderr.
 
     Fails (AssertionError) if LIGGGHTS reports an error, unless expect_error."""
@@ -32,11 +39,19 @@ def run_scene(scene: str, variables: dict[str, object], cwd: Path, nprocs: int =
     for k, v in variables.items():
         cmd += ["-var", k, str(v)]
     if nprocs > 1:
-        cmd = ["mpirun", "-np", str(nprocs), "--oversubscribe",
-               "--mca", "mpi_yield_when_idle", "1"] + cmd
+        cmd = [
+            "mpirun",
+            "-np",
+            str(nprocs),
+            "--oversubscribe",
+            "--mca",
+            "mpi_yield_when_idle",
+            "1",
+        ] + cmd
     env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1")
-    proc = subprocess.run(cmd, cwd=cwd, capture_output=True, text=True, errors="replace",
-                          timeout=timeout, env=env)
+    proc = subprocess.run(
+        cmd, cwd=cwd, capture_output=True, text=True, errors="replace", timeout=timeout, env=env
+    )
     out = proc.stdout + proc.stderr
     if not expect_error:
         assert proc.returncode == 0 and "ERROR" not in out, out[-3000:]
@@ -57,13 +72,13 @@ def write_plane_stl(path: Path, half: float = 0.2, z: float = 0.0) -> Path:
 
 
 def sphere_mass(d: float) -> float:
-    return RHO * math.pi / 6.0 * d ** 3
+    return RHO * math.pi / 6.0 * d**3
 
 
 def damping_ratio(e: float) -> float:
     """Damping ratio of the linear oscillator whose restitution is e: ln e = -pi z/sqrt(1-z^2)."""
     le = math.log(e)
-    return -le / math.sqrt(math.pi ** 2 + le ** 2)
+    return -le / math.sqrt(math.pi**2 + le**2)
 
 
 def contact_duration(kn: float, meff: float, e: float) -> float:
@@ -77,8 +92,11 @@ def load(path: Path) -> np.ndarray:
     return np.atleast_2d(np.loadtxt(path))
 
 
-def crossing(t: np.ndarray, y: np.ndarray, start: int = 0, rising: bool = True) -> tuple[float, int]:
-    """First time after index `start` where y crosses 0 (upwards if rising), linearly interpolated."""
+def crossing(
+    t: np.ndarray, y: np.ndarray, start: int = 0, rising: bool = True
+) -> tuple[float, int]:
+    """First time after index `start` where y crosses 0 (upwards if rising), linearly
+    interpolated."""
     s = y[start:]
     idx = np.nonzero((s[:-1] <= 0) & (s[1:] > 0) if rising else (s[:-1] > 0) & (s[1:] <= 0))[0]
     assert idx.size, "no zero crossing found"

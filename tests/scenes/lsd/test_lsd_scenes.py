@@ -1,6 +1,7 @@
 """The lsd contact model inside LIGGGHTS (build/liggghts), against independent expectations:
 the damped linear oscillator, rigid-body mechanics of a solid sphere on a plane, and the
 conservation laws. Every scene runs for a fraction of a second to a few seconds."""
+
 from __future__ import annotations
 
 import math
@@ -9,9 +10,15 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-
-from lsd_scene_tools import (G, contact_duration, crossing, load, run_scene, sphere_mass,
-                             write_plane_stl)
+from lsd_scene_tools import (
+    G,
+    contact_duration,
+    crossing,
+    load,
+    run_scene,
+    sphere_mass,
+    write_plane_stl,
+)
 
 KN_COLLISION = 1e4  # N/m
 KN_PLANE = 1e5  # N/m
@@ -19,24 +26,43 @@ D = 0.002  # m
 BED_SETTLE, BED_RUN = 5000, 1000  # steps of bed.in (1 and 2 MPI ranks)
 
 # (label, d1, d2, wall): wall 0 = second sphere, 1 = primitive plane, 2 = STL mesh plane
-HEAD_ON = [("2+2mm", 0.002, 0.002, 0), ("2+4mm", 0.002, 0.004, 0),
-           ("plane", 0.002, 0.002, 1), ("mesh", 0.002, 0.002, 2)]
+HEAD_ON = [
+    ("2+2mm", 0.002, 0.002, 0),
+    ("2+4mm", 0.002, 0.004, 0),
+    ("plane", 0.002, 0.002, 1),
+    ("mesh", 0.002, 0.002, 2),
+]
 
 
-def _collision(tmp_path: Path, d1: float, d2: float, wall: int, e: float,
-               steps_per_contact: float) -> tuple[float, float, float, float]:
+def _collision(
+    tmp_path: Path, d1: float, d2: float, wall: int, e: float, steps_per_contact: float
+) -> tuple[float, float, float, float]:
     """Return (measured e, measured duration, expected duration, max relative energy error)."""
     m1, m2 = sphere_mass(d1), sphere_mass(d2)
     meff = m1 if wall else m1 * m2 / (m1 + m2)
     tc = contact_duration(KN_COLLISION, meff, e)
     dt = tc / steps_per_contact
     v0 = 0.5
-    gap0 = 10 * v0 * dt   # contact starts (and, as dt = tc/N, ends) on a step: no phase noise
+    gap0 = 10 * v0 * dt  # contact starts (and, as dt = tc/N, ends) on a step: no phase noise
     nsteps = int((gap0 / v0 + 1.3 * tc) / dt)
-    write_plane_stl(tmp_path / "plane.stl", half=0.009)   # inside the +-10 mm box
-    run_scene("collision.in", dict(d1=d1, d2=d2, kn=KN_COLLISION, e=e, dt=dt, nsteps=nsteps,
-                                   v0=v0, wall=wall, out="out.txt", mesh="plane.stl", gap0=gap0),
-               tmp_path)
+    write_plane_stl(tmp_path / "plane.stl", half=0.009)  # inside the +-10 mm box
+    run_scene(
+        "collision.in",
+        {
+            "d1": d1,
+            "d2": d2,
+            "kn": KN_COLLISION,
+            "e": e,
+            "dt": dt,
+            "nsteps": nsteps,
+            "v0": v0,
+            "wall": wall,
+            "out": "out.txt",
+            "mesh": "plane.stl",
+            "gap0": gap0,
+        },
+        tmp_path,
+    )
     t, ov, vrel, en = load(tmp_path / "out.txt").T
     t_in, i = crossing(t, ov, 0, rising=True)
     t_out, _ = crossing(t, ov, i, rising=False)
@@ -60,7 +86,7 @@ def test_elastic_collision_energy_error_is_small_and_second_order(tmp_path, labe
     _, _, _, err_fine = _collision(tmp_path / "b", d1, d2, wall, 1.0, 4000.0)
     assert e1 == pytest.approx(1.0, abs=1e-6)
     assert err_coarse < 1e-6 and err_fine < 1e-6
-    assert 3.0 < err_coarse / err_fine < 5.0   # velocity Verlet: error ~ dt^2
+    assert 3.0 < err_coarse / err_fine < 5.0  # velocity Verlet: error ~ dt^2
 
 
 def _plane(tmp_path: Path, **kw) -> np.ndarray:
@@ -73,13 +99,32 @@ def _plane_all(tmp_path: Path, **kw) -> np.ndarray:
     m = sphere_mass(D)
     tc = math.pi * math.sqrt(m / KN_PLANE)
     gx, gz = kw.pop("gx", 0.0), kw.pop("gz", -1.0)
-    v = dict(d=D, kn=KN_PLANE, e=0.5, mus=0.3, mur=0.0, mutw=0.0, dt=tc / 50.0, every=1,
-             z0=D / 2 - m * G * abs(gz) / KN_PLANE, vx0=0.0, wy0=0.0, wz0=0.0, gx=gx, gz=gz,
-             wall=1, belt=0.0, spin=0.0, x0=0.0, mesh="plane.stl", out="out.txt")
+    v = {
+        "d": D,
+        "kn": KN_PLANE,
+        "e": 0.5,
+        "mus": 0.3,
+        "mur": 0.0,
+        "mutw": 0.0,
+        "dt": tc / 50.0,
+        "every": 1,
+        "z0": D / 2 - m * G * abs(gz) / KN_PLANE,
+        "vx0": 0.0,
+        "wy0": 0.0,
+        "wz0": 0.0,
+        "gx": gx,
+        "gz": gz,
+        "wall": 1,
+        "belt": 0.0,
+        "spin": 0.0,
+        "x0": 0.0,
+        "mesh": "plane.stl",
+        "out": "out.txt",
+    }
     v.update(kw)
     if "t_end" in v:
         v["nsteps"] = int(v.pop("t_end") / v["dt"])
-    write_plane_stl(tmp_path / "plane.stl", half=0.03)   # inside the box also when turning
+    write_plane_stl(tmp_path / "plane.stl", half=0.03)  # inside the box also when turning
     run_scene("sphere_on_plane.in", v, tmp_path)
     return load(tmp_path / "out.txt")
 
@@ -89,12 +134,12 @@ def test_sliding_sphere_starts_rolling_at_2v0_over_7mug(tmp_path, wall):
     mu, v0 = 0.3, 0.1
     t_roll = 2 * v0 / (7 * mu * G)
     t, x, z, vx, vz, wy, wz = _plane(tmp_path, wall=wall, mus=mu, vx0=v0, t_end=2 * t_roll).T
-    c = D / 2 - 0.5 * (D / 2 - z)   # lever arm of the contact point, R - delta/2
+    c = D / 2 - 0.5 * (D / 2 - z)  # lever arm of the contact point, R - delta/2
     slip = vx - c * wy
     t_cross, i = crossing(t, -slip, 0, rising=True)
     assert t_cross == pytest.approx(t_roll, rel=0.01)
     assert vx[i] == pytest.approx(5 * v0 / 7, rel=0.01)
-    assert vx[-1] == pytest.approx(5 * v0 / 7, rel=0.01)   # no rolling resistance: keeps rolling
+    assert vx[-1] == pytest.approx(5 * v0 / 7, rel=0.01)  # no rolling resistance: keeps rolling
 
 
 def test_moving_mesh_velocity_enters_the_contact(tmp_path):
@@ -118,8 +163,9 @@ def test_rotating_wall_velocity_enters_the_contact(tmp_path, wall):
     # (-R z) x (F y) = R F x; speed << W x0, displacement << x0)
     mu, W, x0 = 0.3, 10.0, 0.02
     t_roll = 2 * W * x0 / (7 * mu * G)
-    t, x, z, vx, vz, wy, wz, vy, wx = _plane_all(tmp_path, wall=wall, spin=2 * math.pi / W, x0=x0,
-                                                 mus=mu, t_end=0.3 * t_roll).T
+    t, x, z, vx, vz, wy, wz, vy, wx = _plane_all(
+        tmp_path, wall=wall, spin=2 * math.pi / W, x0=x0, mus=mu, t_end=0.3 * t_roll
+    ).T
     sel = t > 0.05 * t_roll
     assert np.polyfit(t[sel], vy[sel], 1)[0] == pytest.approx(mu * G, rel=0.01)
     assert np.polyfit(t[sel], wx[sel], 1)[0] == pytest.approx(2.5 * mu * G / (D / 2), rel=0.01)
@@ -134,8 +180,9 @@ def test_turning_primitive_cylinder_moves_at_its_surface_speed_at_the_contact(tm
     mu, rc, U = 0.3, 0.02, 0.01
     W = U / rc
     t_roll = 2 * U / (7 * mu * G)
-    t, x, z, vx, vz, wy, wz, vy, wx = _plane_all(tmp_path, wall=4, rcyl=rc, spin=2 * math.pi / W,
-                                                 mus=mu, t_end=3 * t_roll).T
+    t, x, z, vx, vz, wy, wz, vy, wx = _plane_all(
+        tmp_path, wall=4, rcyl=rc, spin=2 * math.pi / W, mus=mu, t_end=3 * t_roll
+    ).T
     assert vy[-1] == pytest.approx(2 * U / 7, rel=0.01)
     assert np.max(np.abs(vx)) < 1e-3 * U
 
@@ -145,8 +192,15 @@ def test_rolling_resistance_decelerates_at_5_7_mur_g_and_stops(tmp_path):
     a = 5.0 / 7.0 * mur * G
     t_stop = v0 / a
     delta = sphere_mass(D) * G / KN_PLANE
-    t, x, z, vx, vz, wy, wz = _plane(tmp_path, mus=0.5, mur=mur, vx0=v0, wy0=v0 / (D / 2 - delta / 2),
-                                     every=100, t_end=1.3 * t_stop).T
+    t, x, z, vx, vz, wy, wz = _plane(
+        tmp_path,
+        mus=0.5,
+        mur=mur,
+        vx0=v0,
+        wy0=v0 / (D / 2 - delta / 2),
+        every=100,
+        t_end=1.3 * t_stop,
+    ).T
     sel = (t > 0.2 * t_stop) & (t < 0.8 * t_stop)
     slope = np.polyfit(t[sel], vx[sel], 1)[0]
     assert -slope == pytest.approx(a, rel=0.01)
@@ -162,7 +216,8 @@ def test_twisting_cap_stops_a_spinning_sphere_after_0_4_R_w0_over_mu_g(tmp_path)
 
 
 def test_sphere_released_under_a_load_below_the_slip_limits_comes_to_rest_and_does_not_creep(
-        tmp_path):
+    tmp_path,
+):
     # gravity tilted by alpha, tan(alpha) = mu_r / 2: the tangential spring carries m g sin(alpha)
     # and the rolling spring its torque, both below their caps. Released touching (delta = 0),
     # off its static overlap delta_s = m g cos(alpha) / k_n, it settles within ~1e-3 s; a spring
@@ -171,9 +226,17 @@ def test_sphere_released_under_a_load_below_the_slip_limits_comes_to_rest_and_do
     mur = 0.1
     alpha = math.atan(0.5 * mur)
     delta_s = sphere_mass(D) * G * math.cos(alpha) / KN_PLANE
-    t, x, z, vx, vz, wy, wz = _plane(tmp_path, mus=0.35, mur=mur, mutw=mur, z0=D / 2,
-                                     gx=math.sin(alpha), gz=-math.cos(alpha), nsteps=300000,
-                                     every=10000).T
+    t, x, z, vx, vz, wy, wz = _plane(
+        tmp_path,
+        mus=0.35,
+        mur=mur,
+        mutw=mur,
+        z0=D / 2,
+        gx=math.sin(alpha),
+        gz=-math.cos(alpha),
+        nsteps=300000,
+        every=10000,
+    ).T
     late = t > t[-1] / 3
     assert z[-1] == pytest.approx(D / 2 - delta_s, abs=1e-3 * delta_s)
     assert np.ptp(x[late]) < 1e-3 * delta_s
@@ -184,8 +247,16 @@ def test_sphere_released_under_a_load_below_the_slip_limits_comes_to_rest_and_do
 def test_incline_holds_below_the_rolling_resistance_angle_and_rolls_above(tmp_path, factor, rolls):
     mur = 0.1
     alpha = factor * math.atan(mur)
-    t, x, z, vx, vz, wy, wz = _plane(tmp_path, mus=0.5, mur=mur, mutw=mur, gx=math.sin(alpha),
-                                     gz=-math.cos(alpha), nsteps=300000, every=1000).T
+    t, x, z, vx, vz, wy, wz = _plane(
+        tmp_path,
+        mus=0.5,
+        mur=mur,
+        mutw=mur,
+        gx=math.sin(alpha),
+        gz=-math.cos(alpha),
+        nsteps=300000,
+        every=1000,
+    ).T
     late = t > t[-1] / 3
     if not rolls:
         assert np.ptp(x[late]) < 1e-9
@@ -198,8 +269,8 @@ def test_incline_holds_below_the_rolling_resistance_angle_and_rolls_above(tmp_pa
 def test_oblique_collision_conserves_linear_and_angular_momentum(tmp_path):
     m1 = sphere_mass(0.002)
     dt = math.pi * math.sqrt(m1 / 1e4) / 200
-    run_scene("oblique.in", dict(dt=dt, nsteps=4000, out="state.txt"), tmp_path)
-    s = load(tmp_path / "state.txt")   # rows: atom1, atom2 before; atom1, atom2 after
+    run_scene("oblique.in", {"dt": dt, "nsteps": 4000, "out": "state.txt"}, tmp_path)
+    s = load(tmp_path / "state.txt")  # rows: atom1, atom2 before; atom1, atom2 after
 
     def momenta(rows):
         P = np.zeros(3)
@@ -212,7 +283,7 @@ def test_oblique_collision_conserves_linear_and_angular_momentum(tmp_path):
 
     P0, L0 = momenta(s[:2])
     P1, L1 = momenta(s[2:])
-    assert not np.allclose(s[0, 5:8], s[2, 5:8])   # they did collide
+    assert not np.allclose(s[0, 5:8], s[2, 5:8])  # they did collide
     p_scale = np.abs(s[:2, 0] * np.linalg.norm(s[:2, 5:8], axis=1)).max()
     l_scale = np.abs(L0).max()
     assert np.max(np.abs(P1 - P0)) < 1e-10 * p_scale
@@ -221,19 +292,39 @@ def test_oblique_collision_conserves_linear_and_angular_momentum(tmp_path):
 
 BAD_INPUTS = [
     # (description, replacements in sphere_on_plane.in variables, expected message parts)
-    ("friction negative", dict(mus=-0.1), ["coefficientFriction", ">= 0", "tangential lsd"]),
-    ("rolling friction negative", dict(mur=-1), ["coefficientRollingFriction", ">= 0"]),
-    ("stiffness zero", dict(kn=0.0), ["kn", "> 0"]),
-    ("restitution above one", dict(e=1.5), ["oefficientRestitution"]),
+    ("friction negative", {"mus": -0.1}, ["coefficientFriction", ">= 0", "tangential lsd"]),
+    ("rolling friction negative", {"mur": -1}, ["coefficientRollingFriction", ">= 0"]),
+    ("stiffness zero", {"kn": 0.0}, ["kn", "> 0"]),
+    ("restitution above one", {"e": 1.5}, ["oefficientRestitution"]),
 ]
 
 
 @pytest.mark.parametrize("label,bad,parts", BAD_INPUTS, ids=[b[0] for b in BAD_INPUTS])
 def test_invalid_values_are_rejected_with_a_clear_message(tmp_path, label, bad, parts):
     m = sphere_mass(D)
-    v = dict(d=D, kn=KN_PLANE, e=0.5, mus=0.3, mur=0.0, mutw=0.0, dt=1e-6, every=1, nsteps=10,
-             z0=D / 2 - m * G / KN_PLANE, vx0=0.0, wy0=0.0, wz0=0.0, gx=0.0, gz=-1.0, wall=1,
-             belt=0.0, spin=0.0, x0=0.0, mesh="none", out="out.txt")
+    v = {
+        "d": D,
+        "kn": KN_PLANE,
+        "e": 0.5,
+        "mus": 0.3,
+        "mur": 0.0,
+        "mutw": 0.0,
+        "dt": 1e-6,
+        "every": 1,
+        "nsteps": 10,
+        "z0": D / 2 - m * G / KN_PLANE,
+        "vx0": 0.0,
+        "wy0": 0.0,
+        "wz0": 0.0,
+        "gx": 0.0,
+        "gz": -1.0,
+        "wall": 1,
+        "belt": 0.0,
+        "spin": 0.0,
+        "x0": 0.0,
+        "mesh": "none",
+        "out": "out.txt",
+    }
     v.update(bad)
     out = run_scene("sphere_on_plane.in", v, tmp_path, expect_error=True)
     assert "ERROR" in out
@@ -246,9 +337,29 @@ def test_missing_property_names_the_property_and_the_keyword(tmp_path):
     scene = scene.replace("fix m3 all property/global coefficientFriction", "#")
     (tmp_path / "missing.in").write_text(scene)
     m = sphere_mass(D)
-    v = dict(d=D, kn=KN_PLANE, e=0.5, mus=0.3, mur=0.0, mutw=0.0, dt=1e-6, every=1, nsteps=10,
-             z0=D / 2 - m * G / KN_PLANE, vx0=0.0, wy0=0.0, wz0=0.0, gx=0.0, gz=-1.0, wall=1,
-             belt=0.0, spin=0.0, x0=0.0, mesh="none", out="out.txt")
+    v = {
+        "d": D,
+        "kn": KN_PLANE,
+        "e": 0.5,
+        "mus": 0.3,
+        "mur": 0.0,
+        "mutw": 0.0,
+        "dt": 1e-6,
+        "every": 1,
+        "nsteps": 10,
+        "z0": D / 2 - m * G / KN_PLANE,
+        "vx0": 0.0,
+        "wy0": 0.0,
+        "wz0": 0.0,
+        "gx": 0.0,
+        "gz": -1.0,
+        "wall": 1,
+        "belt": 0.0,
+        "spin": 0.0,
+        "x0": 0.0,
+        "mesh": "none",
+        "out": "out.txt",
+    }
     out = run_scene(str(tmp_path / "missing.in"), v, tmp_path, expect_error=True)
     assert "coefficientFriction" in out and "tangential lsd" in out, out[-2000:]
 
@@ -261,13 +372,34 @@ def _misspelt_scene(tmp_path: Path, check: str = "") -> tuple[str, Path]:
     assert good in scene
     scene = scene.replace(good, "fix m5 all property/global coefficientTwistingFriciton")
     if check:
-        scene = scene.replace("pair_coeff      * *",
-                              f"pair_coeff      * *\nfix ts all check/timestep/lsd {check}")
+        scene = scene.replace(
+            "pair_coeff      * *", f"pair_coeff      * *\nfix ts all check/timestep/lsd {check}"
+        )
     (tmp_path / "misspelt.in").write_text(scene)
     m = sphere_mass(D)
-    v = dict(d=D, kn=KN_PLANE, e=0.5, mus=0.3, mur=0.01, mutw=0.0, dt=1e-6, every=1, nsteps=10,
-             z0=D / 2 - m * G / KN_PLANE, vx0=0.0, wy0=0.0, wz0=0.0, gx=0.0, gz=-1.0, wall=1,
-             belt=0.0, spin=0.0, x0=0.0, mesh="none", out="out.txt")
+    v = {
+        "d": D,
+        "kn": KN_PLANE,
+        "e": 0.5,
+        "mus": 0.3,
+        "mur": 0.01,
+        "mutw": 0.0,
+        "dt": 1e-6,
+        "every": 1,
+        "nsteps": 10,
+        "z0": D / 2 - m * G / KN_PLANE,
+        "vx0": 0.0,
+        "wy0": 0.0,
+        "wz0": 0.0,
+        "gx": 0.0,
+        "gz": -1.0,
+        "wall": 1,
+        "belt": 0.0,
+        "spin": 0.0,
+        "x0": 0.0,
+        "mesh": "none",
+        "out": "out.txt",
+    }
     return run_scene(str(tmp_path / "misspelt.in"), v, tmp_path, expect_error=not check), tmp_path
 
 
@@ -283,7 +415,7 @@ def test_misspelt_optional_property_stops_the_run_naming_it_and_the_close_match(
 def test_misspelt_property_with_unknown_properties_warn_runs_with_a_warning(tmp_path):
     out, cwd = _misspelt_scene(tmp_path, "unknown_properties warn")
     assert "WARNING" in out and "coefficientTwistingFriciton" in out, out[-2000:]
-    assert len(load(cwd / "out.txt")) >= 10   # the run went on
+    assert len(load(cwd / "out.txt")) >= 10  # the run went on
 
 
 def test_bed_gives_the_same_contacts_and_kinetic_energy_on_one_and_two_mpi_ranks(tmp_path):
@@ -297,12 +429,16 @@ def test_bed_gives_the_same_contacts_and_kinetic_energy_on_one_and_two_mpi_ranks
     # of a flipped history) shows up at the first contacts across the boundary, far above that.
     res = []
     for n in (1, 2):
-        run_scene("bed.in", dict(model=1, nsettle=BED_SETTLE, nrun=BED_RUN, out=f"bed{n}.txt"),
-                  tmp_path, nprocs=n)
+        run_scene(
+            "bed.in",
+            {"model": 1, "nsettle": BED_SETTLE, "nrun": BED_RUN, "out": f"bed{n}.txt"},
+            tmp_path,
+            nprocs=n,
+        )
         res.append(load(tmp_path / f"bed{n}.txt")[0])
     (step1, nc1, ke1), (step2, nc2, ke2) = res
     assert step1 == step2 == BED_SETTLE + BED_RUN
-    assert nc1 > 500   # the bed has formed: hundreds of contacts
+    assert nc1 > 500  # the bed has formed: hundreds of contacts
     assert nc1 == nc2
     assert ke2 == pytest.approx(ke1, rel=1e-9)
 
@@ -316,24 +452,39 @@ def test_slab_balancing_keeps_the_bed_identical_to_one_rank(tmp_path):
     # to the tolerance argued in the test above.
     res, outs = [], []
     for n in (1, 2):
-        outs.append(run_scene("bed.in", dict(model=1, nsettle=BED_SETTLE, nrun=BED_RUN, fillx=0.0143,
-                                             balance=1, out=f"bal{n}.txt"), tmp_path, nprocs=n))
+        outs.append(
+            run_scene(
+                "bed.in",
+                {
+                    "model": 1,
+                    "nsettle": BED_SETTLE,
+                    "nrun": BED_RUN,
+                    "fillx": 0.0143,
+                    "balance": 1,
+                    "out": f"bal{n}.txt",
+                },
+                tmp_path,
+                nprocs=n,
+            )
+        )
         res.append(load(tmp_path / f"bal{n}.txt")[0])
     (step1, nc1, ke1), (step2, nc2, ke2) = res
     assert step1 == step2 == BED_SETTLE + BED_RUN
     assert nc1 > 250
     assert nc1 == nc2
     assert ke2 == pytest.approx(ke1, rel=1e-9)
-    assert "balance/slab" not in outs[0]   # one rank: nothing to balance
+    assert "balance/slab" not in outs[0]  # one rank: nothing to balance
     cuts = [float(c) for c in re.findall(r"first cut at (\S+) m", outs[1])]
-    assert cuts and 0.004 < cuts[-1] < 0.0105   # near the median 7.2 mm, far from 14.3 mm
+    assert cuts and 0.004 < cuts[-1] < 0.0105  # near the median 7.2 mm, far from 14.3 mm
 
 
 def test_small_static_pile_does_not_creep_over_a_million_steps(tmp_path):
     m = sphere_mass(D)
     dt = math.pi * math.sqrt(m / KN_PLANE) / 50
-    run_scene("pile.in", dict(dt=dt, nsettle=200000, nrun=1000000, out="pile.txt"), tmp_path)
+    run_scene(
+        "pile.in", {"dt": dt, "nsettle": 200000, "nrun": 1000000, "out": "pile.txt"}, tmp_path
+    )
     p = load(tmp_path / "pile.txt")
     before, after = p[:4], p[4:]
-    assert before[3, 2] > before[0, 2] + 1.5 * D / 2   # the top sphere still rests on the base
+    assert before[3, 2] > before[0, 2] + 1.5 * D / 2  # the top sphere still rests on the base
     assert np.max(np.abs(after - before)) < 1e-9

@@ -11,12 +11,12 @@ kernels/critical_timestep.h and of the fix).
 Run as a script to print the table of outcomes for the docs:
     .venv/bin/python tests/scenes/stability/stability_matrix.py [--markdown]
 """
+
 from __future__ import annotations
 
 import argparse
 import math
 import os
-import re
 import subprocess
 import tempfile
 from dataclasses import dataclass, field, replace
@@ -27,8 +27,10 @@ import numpy as np
 HERE = Path(__file__).resolve().parent
 REPO = HERE.parents[2]
 RHO = 2500.0
-SKIN = 0.0005          # neighbor skin of contact.in [m]
-SPRING_FRACTION = 0.2  # fix check/timestep/lsd default (the bridge's viscous dashpot is implicit: no term)
+SKIN = 0.0005  # neighbor skin of contact.in [m]
+SPRING_FRACTION = (
+    0.2  # fix check/timestep/lsd default (the bridge's viscous dashpot is implicit: no term)
+)
 # Energy tolerance of an elastic collision at dt <= 0.1 t_crit: the velocity-Verlet map of a
 # linear spring gives |KE_out/KE_in - 1| <= 0.9 % over all phases of contact onset within a
 # step (docs/stability.md, "Why 0.2"); 1.5 % leaves room for the onset phase of this scene.
@@ -36,8 +38,8 @@ ELASTIC_TOL = 0.015
 # Dissipative elements: the energy must never rise above its start value; the Verlet
 # estimate of the stored spring energy at full steps gives 0.00 % excess in the same scan.
 DISSIPATIVE_TOL = 0.002
-GAMMA = 0.0209         # surface tension of the wet rows [N/m] (cases' PDMS value)
-CONTENT = 0.03         # liquid content of the wet rows (the paper: 3 %)
+GAMMA = 0.0209  # surface tension of the wet rows [N/m] (cases' PDMS value)
+CONTENT = 0.03  # liquid content of the wet rows (the paper: 3 %)
 
 
 def liggghts_bin() -> Path:
@@ -49,8 +51,8 @@ def damping_ratio(e: float) -> float:
     """Damping ratio of the linear oscillator with restitution e (Schwager & Poeschel 2007)."""
     if e >= 1.0:
         return 0.0
-    l = math.log(e)
-    return -l / math.sqrt(math.pi ** 2 + l * l)
+    log_e = math.log(e)
+    return -log_e / math.sqrt(math.pi**2 + log_e * log_e)
 
 
 def critical_step(k: float, c: float, m: float) -> float:
@@ -63,7 +65,7 @@ def critical_step(k: float, c: float, m: float) -> float:
 
 
 def sphere_mass(r: float) -> float:
-    return RHO * 4.0 / 3.0 * math.pi * r ** 3
+    return RHO * 4.0 / 3.0 * math.pi * r**3
 
 
 @dataclass(frozen=True)
@@ -77,14 +79,14 @@ class Row:
     oblique: bool = False
     mus: float = 0.35
     mur: float = 5e-4
-    kt_ratio: float = 0.0    # k_t / k_n; 0 = the model's default 2/7
+    kt_ratio: float = 0.0  # k_t / k_n; 0 = the model's default 2/7
     bridge: bool = False
-    mu: float = 0.1          # Pa s (wet rows)
-    dmin: float = 1e-5       # m
+    mu: float = 0.1  # Pa s (wet rows)
+    dmin: float = 1e-5  # m
     theta_deg: float = 0.0
     r1: float = 1e-3
-    v0: float = 0.05         # m/s, each sphere
-    w0: float = 0.0          # rad/s, initial spin of sphere 1 about z (wall rows)
+    v0: float = 0.05  # m/s, each sphere
+    w0: float = 0.0  # rad/s, initial spin of sphere 1 about z (wall rows)
 
     @property
     def r2(self) -> float:
@@ -119,21 +121,34 @@ def predicted_terms(row: Row) -> list[Term]:
         rstar = r[i] if wall else r[i] * r[j] / (r[i] + r[j])
         types = f"atom type {i} - wall type {j}" if wall else f"atom types {i}-{j}"
         cn = 2.0 * zeta * math.sqrt(row.kn * meff)
-        terms.append(Term("normal spring-dashpot", types, critical_step(row.kn, cn, meff), SPRING_FRACTION))
+        terms.append(
+            Term("normal spring-dashpot", types, critical_step(row.kn, cn, meff), SPRING_FRACTION)
+        )
         # tangential: k_t (default 2/7 k_n) on m_t = 2/7 m*; with the default it has exactly the
         # normal element's step (and the check names the normal element first)
         if row.mus > 0.0 and row.kt_ratio > 0.0:
             kt, mt = row.kt_ratio * row.kn, 2.0 / 7.0 * meff
-            terms.append(Term("tangential spring-dashpot", types,
-                              critical_step(kt, 2.0 * zeta * math.sqrt(kt * mt), mt), SPRING_FRACTION))
+            terms.append(
+                Term(
+                    "tangential spring-dashpot",
+                    types,
+                    critical_step(kt, 2.0 * zeta * math.sqrt(kt * mt), mt),
+                    SPRING_FRACTION,
+                )
+            )
         # rolling / twisting: k = 2.25 mu^2 R*^2 k_n on the couple inertia 2/5 J
         ai = m[i] * r[i] ** 2
         J = ai if wall else ai * m[j] * r[j] ** 2 / (ai + m[j] * r[j] ** 2)
-        k_rot = 2.25 * row.mur ** 2 * rstar ** 2 * row.kn
+        k_rot = 2.25 * row.mur**2 * rstar**2 * row.kn
         if k_rot > 0.0:
-            for name, inertia_factor in (("rolling spring-dashpot", 1.4), ("twisting spring-dashpot", 0.4)):
+            for name, inertia_factor in (
+                ("rolling spring-dashpot", 1.4),
+                ("twisting spring-dashpot", 0.4),
+            ):
                 c_rot = 2.0 * zeta * math.sqrt(k_rot * inertia_factor * J)
-                terms.append(Term(name, types, critical_step(k_rot, c_rot, 0.4 * J), SPRING_FRACTION))
+                terms.append(
+                    Term(name, types, critical_step(k_rot, c_rot, 0.4 * J), SPRING_FRACTION)
+                )
     return terms
 
 
@@ -148,11 +163,11 @@ class Outcome:
     multiple: float
     dt: float
     returncode: int
-    stopped: bool              # the check stopped the run with an error
-    message: str               # the check's setup line (or error)
+    stopped: bool  # the check stopped the run with an error
+    message: str  # the check's setup line (or error)
     finite: bool
-    e_rel_max: float = math.nan   # max over t of E(t)/E0 - 1
-    e_rel_end: float = math.nan   # E(end)/E0 - 1
+    e_rel_max: float = math.nan  # max over t of E(t)/E0 - 1
+    e_rel_end: float = math.nan  # E(end)/E0 - 1
     output: str = field(default="", repr=False)
 
 
@@ -160,23 +175,14 @@ def contact_duration(row: Row) -> float:
     m1 = sphere_mass(row.r1)
     meff = m1 if row.wall else m1 * sphere_mass(row.r2) / (m1 + sphere_mass(row.r2))
     zeta = damping_ratio(row.e)
-    return math.pi / (math.sqrt(row.kn / meff) * math.sqrt(1.0 - zeta ** 2))
+    return math.pi / (math.sqrt(row.kn / meff) * math.sqrt(1.0 - zeta**2))
 
 
-def run_row(row: Row, multiple: float, workdir: Path, check: str = "warn no",
-            dt: float | None = None, nsteps: int | None = None, grav: bool = False,
-            gap: float | None = None) -> Outcome:
-    """Run contact.in for `row` at dt = multiple * (predicted largest safe dt) unless dt is given."""
-    lim = limiting(predicted_terms(row))
-    if dt is None:
-        dt = multiple * lim.safe
-    v_rel = row.v0 if row.wall else 2.0 * row.v0
-    if gap is None:
-        gap = v_rel * 5.0 * dt                 # contact after ~5 steps
-    if nsteps is None:
-        t_end = gap / v_rel + 4.0 * contact_duration(row)
-        nsteps = int(math.ceil(t_end / dt)) + 10
-    every = max(1, nsteps // 2000)
+def _scene_variables(
+    row: Row, dt: float, nsteps: int, check: str, grav: bool, gap: float
+) -> dict[str, object]:
+    """The variables of contact.in for `row`: the spheres start `gap` apart (surface to
+    surface), approaching."""
     if row.wall:
         x1, x2, y2 = row.r1 + gap, 0.0, 0.0
     else:
@@ -184,14 +190,74 @@ def run_row(row: Row, multiple: float, workdir: Path, check: str = "warn no",
         b = 0.5 * (row.r1 + row.r2) if row.oblique else 0.0
         dx = math.sqrt((row.r1 + row.r2 + gap) ** 2 - b * b)
         x1, x2, y2 = -0.5 * dx, 0.5 * dx, b
-    variables = {
-        "r1": row.r1, "r2": row.r2, "rho": RHO, "kn": row.kn, "e": row.e, "mus": row.mus,
-        "mur": row.mur, "kt_ratio": row.kt_ratio, "wall": int(row.wall), "x1": x1, "x2": x2, "y2": y2,
-        "v0": row.v0, "dt": dt, "nsteps": nsteps, "every": every, "check": check,
-        "bridge": int(row.bridge), "grav": int(grav), "scenedir": str(HERE),
-        "mu": row.mu, "dmin": row.dmin, "theta_deg": row.theta_deg,
-        "gamma": GAMMA, "content": CONTENT, "w0": row.w0,
+    return {
+        "r1": row.r1,
+        "r2": row.r2,
+        "rho": RHO,
+        "kn": row.kn,
+        "e": row.e,
+        "mus": row.mus,
+        "mur": row.mur,
+        "kt_ratio": row.kt_ratio,
+        "wall": int(row.wall),
+        "x1": x1,
+        "x2": x2,
+        "y2": y2,
+        "v0": row.v0,
+        "dt": dt,
+        "nsteps": nsteps,
+        "every": max(1, nsteps // 2000),
+        "check": check,
+        "bridge": int(row.bridge),
+        "grav": int(grav),
+        "scenedir": str(HERE),
+        "mu": row.mu,
+        "dmin": row.dmin,
+        "theta_deg": row.theta_deg,
+        "gamma": GAMMA,
+        "content": CONTENT,
+        "w0": row.w0,
     }
+
+
+def _read_energy(oc: Outcome, efile: Path, row: Row, grav: bool) -> None:
+    """Finiteness and the largest and final relative energy change (kinetic + normal spring
+    energy against the initial kinetic energy; not with gravity) of energy.txt into `oc`."""
+    if not (efile.exists() and efile.stat().st_size > 0):
+        return
+    data = np.loadtxt(efile, ndmin=2)
+    oc.finite = oc.finite and bool(np.all(np.isfinite(data)))
+    ke = data[:, 1] + data[:, 2]
+    ov = np.clip(data[:, 3], 0.0, None)
+    energy = ke + 0.5 * row.kn * ov**2
+    e0 = ke[0] if not grav else np.nan
+    if np.isfinite(e0) and e0 > 0.0:
+        oc.e_rel_max = float(np.max(energy) / e0 - 1.0)
+        oc.e_rel_end = float(energy[-1] / e0 - 1.0)
+
+
+def run_row(
+    row: Row,
+    multiple: float,
+    workdir: Path,
+    check: str = "warn no",
+    dt: float | None = None,
+    nsteps: int | None = None,
+    grav: bool = False,
+    gap: float | None = None,
+) -> Outcome:
+    """Run contact.in for `row` at dt = multiple * (predicted largest safe dt) unless dt is
+    given."""
+    lim = limiting(predicted_terms(row))
+    if dt is None:
+        dt = multiple * lim.safe
+    v_rel = row.v0 if row.wall else 2.0 * row.v0
+    if gap is None:
+        gap = v_rel * 5.0 * dt  # contact after ~5 steps
+    if nsteps is None:
+        t_end = gap / v_rel + 4.0 * contact_duration(row)
+        nsteps = int(math.ceil(t_end / dt)) + 10
+    variables = _scene_variables(row, dt, nsteps, check, grav, gap)
     exe = liggghts_bin()
     if not exe.exists():
         raise FileNotFoundError(f"LIGGGHTS binary {exe} not found: build it or set LIGGGHTS_BIN")
@@ -199,22 +265,17 @@ def run_row(row: Row, multiple: float, workdir: Path, check: str = "warn no",
     for k, v in variables.items():
         cmd += ["-var", k, repr(v) if isinstance(v, float) else str(v)]
     workdir.mkdir(parents=True, exist_ok=True)
-    proc = subprocess.run(cmd, cwd=workdir, capture_output=True, text=True, errors="replace", timeout=300)
+    proc = subprocess.run(
+        cmd, cwd=workdir, capture_output=True, text=True, errors="replace", timeout=300
+    )
     out = proc.stdout + proc.stderr
-    line = next((l for l in out.splitlines() if l.startswith(("check/timestep/lsd", "ERROR: check/timestep/lsd"))), "")
+    check_lines = ("check/timestep/lsd", "ERROR: check/timestep/lsd")
+    line = next((ln for ln in out.splitlines() if ln.startswith(check_lines)), "")
     stopped = "ERROR: check/timestep/lsd" in out
-    oc = Outcome(row, multiple, dt, proc.returncode, stopped, line, "nan" not in out.lower(), output=out)
-    efile = workdir / "energy.txt"
-    if efile.exists() and efile.stat().st_size > 0:
-        data = np.loadtxt(efile, ndmin=2)
-        oc.finite = oc.finite and bool(np.all(np.isfinite(data)))
-        ke = data[:, 1] + data[:, 2]
-        ov = np.clip(data[:, 3], 0.0, None)
-        energy = ke + 0.5 * row.kn * ov ** 2
-        e0 = ke[0] if not grav else np.nan
-        if np.isfinite(e0) and e0 > 0.0:
-            oc.e_rel_max = float(np.max(energy) / e0 - 1.0)
-            oc.e_rel_end = float(energy[-1] / e0 - 1.0)
+    oc = Outcome(
+        row, multiple, dt, proc.returncode, stopped, line, "nan" not in out.lower(), output=out
+    )
+    _read_energy(oc, workdir / "energy.txt", row, grav)
     return oc
 
 
@@ -230,7 +291,9 @@ DRY_ROWS = [
     replace(BASE, label="e=1", factor="e = 1 (elastic)", e=1.0),
     replace(BASE, label="wall", factor="sphere on plane wall", wall=True),
     replace(BASE, label="oblique", factor="oblique impact, mu_r = 0.1", oblique=True, mur=0.1),
-    replace(BASE, label="stiff k_t", factor="oblique impact, k_t = 10 k_n", oblique=True, kt_ratio=10.0),
+    replace(
+        BASE, label="stiff k_t", factor="oblique impact, k_t = 10 k_n", oblique=True, kt_ratio=10.0
+    ),
     replace(BASE, label="mu_r=1", factor="oblique impact, mu_r = mu_tw = 1", oblique=True, mur=1.0),
 ]
 WET_BASE = replace(BASE, label="wet", factor="wet: mu 0.1 Pa s, d_min 10 um, theta 0", bridge=True)
@@ -263,6 +326,7 @@ def main() -> None:
     ap.add_argument("--markdown", action="store_true", help="print a Markdown table")
     args = ap.parse_args()
     from tqdm import tqdm
+
     out = []
     with tempfile.TemporaryDirectory() as tmp:
         todo = [(r, mult) for r in rows() for mult in (0.5, 2.0)]
@@ -274,10 +338,15 @@ def main() -> None:
     for oc in out:
         lim = limiting(predicted_terms(oc.row))
         if args.markdown:
-            print(f"| {oc.row.factor} | {lim.name}, {lim.types} | {lim.safe:.3g} | "
-                  f"{oc.multiple:g}x = {oc.dt:.3g} s | {outcome_text(oc)} |")
+            print(
+                f"| {oc.row.factor} | {lim.name}, {lim.types} | {lim.safe:.3g} | "
+                f"{oc.multiple:g}x = {oc.dt:.3g} s | {outcome_text(oc)} |"
+            )
         else:
-            print(f"{oc.row.label:14s} {oc.multiple:4.1f}x dt={oc.dt:.3g}  {outcome_text(oc)}\n    {oc.message}")
+            print(
+                f"{oc.row.label:14s} {oc.multiple:4.1f}x dt={oc.dt:.3g}  {outcome_text(oc)}\n"
+                f"    {oc.message}"
+            )
 
 
 if __name__ == "__main__":

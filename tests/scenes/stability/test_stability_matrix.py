@@ -12,6 +12,7 @@ gravity settles at 0.9 t_crit and blows up at 1.1 t_crit, which is what the pred
 critical step claims; a wet one (implicit viscous bridge force) stays at rest at 1.1x and 4x the
 explicit limit of the spring with the bridge dashpot in parallel.
 """
+
 from __future__ import annotations
 
 import math
@@ -21,12 +22,23 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from stability_matrix import (
+    DISSIPATIVE_TOL,
+    ELASTIC_TOL,
+    Row,
+    critical_step,
+    damping_ratio,
+    limiting,
+    predicted_terms,
+    rows,
+    run_row,
+    sphere_mass,
+)
 
-from stability_matrix import (DISSIPATIVE_TOL, ELASTIC_TOL, Row, critical_step,
-                              damping_ratio, limiting, predicted_terms, rows, run_row, sphere_mass)
-
-SETUP_LINE = re.compile(r"check/timestep/lsd: dt = (\S+) s, critical step (\S+) s \(([^,]+), "
-                        r"([^)]*)\), dt/t_crit = (\S+) \(allowed (\S+)\), largest safe dt = (\S+) s: (\w+)")
+SETUP_LINE = re.compile(
+    r"check/timestep/lsd: dt = (\S+) s, critical step (\S+) s \(([^,]+), "
+    r"([^)]*)\), dt/t_crit = (\S+) \(allowed (\S+)\), largest safe dt = (\S+) s: (\w+)"
+)
 
 
 def _ids(rs: list[Row]) -> list[str]:
@@ -64,7 +76,7 @@ def test_twice_the_safe_step_is_stopped_before_any_step(row: Row, tmp_path: Path
     oc = run_row(row, 2.0, tmp_path)
     lim = limiting(predicted_terms(row))
     assert oc.returncode != 0 and oc.stopped, oc.output[-2000:]
-    err = next(l for l in oc.output.splitlines() if l.startswith("ERROR: check/timestep/lsd"))
+    err = next(ln for ln in oc.output.splitlines() if ln.startswith("ERROR: check/timestep/lsd"))
     assert f"exceeds the limit of the {lim.name}" in err
     assert lim.types in err
     safe = float(re.search(r"largest safe dt = (\S+) s", err).group(1))
@@ -83,10 +95,18 @@ def _resting_on_wall(row: Row, multiple: float, tmp_path: Path) -> np.ndarray:
     m = sphere_mass(row.r1)
     c = 2.0 * damping_ratio(row.e) * math.sqrt(row.kn * m)
     if row.bridge:
-        c += 6.0 * math.pi * row.mu * row.r1 ** 2 / row.dmin
+        c += 6.0 * math.pi * row.mu * row.r1**2 / row.dmin
     t_wall = critical_step(row.kn, c, m)
-    oc = run_row(row, multiple, tmp_path, check="warn yes", dt=multiple * t_wall,
-                 nsteps=3000, grav=True, gap=0.0)
+    oc = run_row(
+        row,
+        multiple,
+        tmp_path,
+        check="warn yes",
+        dt=multiple * t_wall,
+        nsteps=3000,
+        grav=True,
+        gap=0.0,
+    )
     if multiple < 1.0 or row.bridge:
         assert oc.returncode == 0, oc.output[-2000:]
     # above the limit the sphere is thrown out of the box, after which LIGGGHTS stops
@@ -95,31 +115,41 @@ def _resting_on_wall(row: Row, multiple: float, tmp_path: Path) -> np.ndarray:
 
 
 REST = Row("rest", "rest", e=0.5, wall=True, v0=0.0, mus=0.0, mur=0.0)
-HARD_LIMIT_ROWS = [replace(REST, label="dry kn=1", kn=1.0), replace(REST, label="dry kn=1e3"),
-                   replace(REST, label="dry kn=1e6", kn=1e6)]
+HARD_LIMIT_ROWS = [
+    replace(REST, label="dry kn=1", kn=1.0),
+    replace(REST, label="dry kn=1e3"),
+    replace(REST, label="dry kn=1e6", kn=1e6),
+]
 # d_min well below the neck's rho2^2/(2 R*) (~0.1 mm here): the viscous term is then at its
 # lubrication limit 6 pi mu R*^2/d_min
-WET_REST_ROWS = [replace(REST, label="wet mu=10 dmin=1um", bridge=True, mu=10.0, dmin=1e-6),
-                 replace(REST, label="wet mu=0.1 dmin=1um", bridge=True, mu=0.1, dmin=1e-6)]
+WET_REST_ROWS = [
+    replace(REST, label="wet mu=10 dmin=1um", bridge=True, mu=10.0, dmin=1e-6),
+    replace(REST, label="wet mu=0.1 dmin=1um", bridge=True, mu=0.1, dmin=1e-6),
+]
 
 
 @pytest.mark.parametrize("row", HARD_LIMIT_ROWS, ids=_ids(HARD_LIMIT_ROWS))
-def test_predicted_critical_step_is_where_liggghts_becomes_unstable(row: Row, tmp_path: Path) -> None:
+def test_predicted_critical_step_is_where_liggghts_becomes_unstable(
+    row: Row, tmp_path: Path
+) -> None:
     m = sphere_mass(row.r1)
-    delta_g = m * 9.81 / row.kn                # static overlap under gravity alone [m]
-    e_scale = m * 9.81 * delta_g               # energy scale of the rest state [J]
+    delta_g = m * 9.81 / row.kn  # static overlap under gravity alone [m]
+    e_scale = m * 9.81 * delta_g  # energy scale of the rest state [J]
     below = _resting_on_wall(row, 0.9, tmp_path / "below")
     assert np.all(np.isfinite(below))
     assert below[-1, 1] < 1e-3 * e_scale
     assert below[-1, 3] == pytest.approx(delta_g, rel=0.02)
     above = _resting_on_wall(row, 1.1, tmp_path / "above")
     ke = above[:, 1]
-    assert (not np.all(np.isfinite(ke))) or (np.max(ke) > 100.0 * np.max(below[:, 1])
-                                             and np.max(ke) > 10.0 * e_scale)
+    assert (not np.all(np.isfinite(ke))) or (
+        np.max(ke) > 100.0 * np.max(below[:, 1]) and np.max(ke) > 10.0 * e_scale
+    )
 
 
 @pytest.mark.parametrize("row", WET_REST_ROWS, ids=_ids(WET_REST_ROWS))
-def test_wet_rest_on_a_wall_stays_at_rest_beyond_the_explicit_dashpot_limit(row: Row, tmp_path: Path) -> None:
+def test_wet_rest_on_a_wall_stays_at_rest_beyond_the_explicit_dashpot_limit(
+    row: Row, tmp_path: Path
+) -> None:
     # _resting_on_wall's step unit is the explicit critical step of the spring with the bridge
     # dashpot c = 6 pi mu r^2/d_min in parallel; the implicit viscous force removes that limit:
     # at 1.1x and 4x it the sphere stays at rest on the wall (held by gravity and the bridge)
@@ -128,9 +158,9 @@ def test_wet_rest_on_a_wall_stays_at_rest_beyond_the_explicit_dashpot_limit(row:
     for multiple in (1.1, 4.0):
         run = _resting_on_wall(row, multiple, tmp_path / f"x{multiple}")
         assert np.all(np.isfinite(run)), multiple
-        assert np.max(run[:, 1]) < e_scale, multiple      # the explicit force: > 10 e_scale
+        assert np.max(run[:, 1]) < e_scale, multiple  # the explicit force: > 10 e_scale
         assert run[-1, 1] < 1e-3 * e_scale, multiple
-        assert np.all(run[1:, 3] > 0.0), multiple      # stays in contact
+        assert np.all(run[1:, 3] > 0.0), multiple  # stays in contact
 
 
 def _spinning_on_wall(multiple: float, tmp_path: Path) -> np.ndarray:
@@ -142,14 +172,22 @@ def _spinning_on_wall(multiple: float, tmp_path: Path) -> np.ndarray:
     row = Row("spin", "spin", kn=1e3, e=0.5, wall=True, v0=0.0, mus=0.0, mur=1.0, w0=0.1)
     m, r = sphere_mass(row.r1), row.r1
     inertia = 0.4 * m * r * r
-    k_r = 2.25 * row.mur ** 2 * r * r * row.kn
-    c_r = 2.0 * damping_ratio(row.e) * math.sqrt(k_r * 1.4 * m * r * r)   # dashpot on (7/5) J
+    k_r = 2.25 * row.mur**2 * r * r * row.kn
+    c_r = 2.0 * damping_ratio(row.e) * math.sqrt(k_r * 1.4 * m * r * r)  # dashpot on (7/5) J
     t_roll = critical_step(k_r, c_r, inertia)
     # the normal element is far from its own limit at this step
     t_norm = critical_step(row.kn, 2.0 * damping_ratio(row.e) * math.sqrt(row.kn * m), m)
     assert multiple * t_roll < 0.5 * t_norm
-    oc = run_row(row, multiple, tmp_path, check="warn yes", dt=multiple * t_roll,
-                 nsteps=3000, grav=True, gap=0.0)
+    oc = run_row(
+        row,
+        multiple,
+        tmp_path,
+        check="warn yes",
+        dt=multiple * t_roll,
+        nsteps=3000,
+        grav=True,
+        gap=0.0,
+    )
     assert oc.returncode == 0, oc.output[-2000:]
     return np.loadtxt(tmp_path / "energy.txt", ndmin=2)
 
@@ -160,7 +198,7 @@ def test_rolling_limit_is_the_free_rotation_one(tmp_path: Path) -> None:
     where the spin stops decaying. Above it the slider caps the torque, so the spin does not
     diverge: it keeps chattering. (With the inertia (7/5) J of a sticking contact the predicted
     step would be sqrt(3.5) = 1.87 times longer, deep inside the chattering range.)"""
-    e_rot0 = 0.5 * 0.4 * sphere_mass(1e-3) * 1e-6 * 0.1 ** 2
+    e_rot0 = 0.5 * 0.4 * sphere_mass(1e-3) * 1e-6 * 0.1**2
     below = _spinning_on_wall(0.9, tmp_path / "below")
     assert np.all(np.isfinite(below))
     assert below[-1, 2] < 1e-3 * e_rot0

@@ -1,5 +1,5 @@
-"""The viscous liquid bridge in LIGGGHTS (cohesion liquid_bridge, implicit viscous force) against the
-analytic lubrication solution, static force off (lubrication.in).
+"""The viscous liquid bridge in LIGGGHTS (cohesion liquid_bridge, implicit viscous force) against
+the analytic lubrication solution, static force off (lubrication.in).
 
 Physics (independent of the code): the relative motion m* dv/dt = -c(d) v, d' = v gives
 m* dv = -c dd, so a sphere approaching at speed w0 from the gap d0 comes to rest at the gap
@@ -13,6 +13,7 @@ Velocity Verlet moves the first step with the velocity set at its start less hal
 every later step with the half-step velocity u = (x_{k+1} - x_k)/dt: the rest gap is compared
 with the analytic one from the state after the first step, (x_1, u_1/2).
 """
+
 from __future__ import annotations
 
 import math
@@ -20,18 +21,17 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-
 from wet_scene_tools import run_evaluator
 
 HERE = Path(__file__).resolve().parent
 SCENE = HERE / "lubrication.in"
 R, RHO, MU, DMIN, VOLUME, THETA = 1e-3, 2500.0, 0.1, 1e-5, 1e-11, 10.0
-MASS = RHO * 4.0 / 3.0 * math.pi * R ** 3
-BODY = {0: (R, MASS), 1: (0.5 * R, 0.5 * MASS)}     # mode -> (R*, m*)
+MASS = RHO * 4.0 / 3.0 * math.pi * R**3
+BODY = {0: (R, MASS), 1: (0.5 * R, 0.5 * MASS)}  # mode -> (R*, m*)
 
 
 def c_lub(rstar: float) -> float:
-    return 6.0 * math.pi * MU * rstar ** 2 / DMIN
+    return 6.0 * math.pi * MU * rstar**2 / DMIN
 
 
 def neck(mode: int, gaps: np.ndarray) -> np.ndarray:
@@ -41,7 +41,7 @@ def neck(mode: int, gaps: np.ndarray) -> np.ndarray:
 
 def eq4_c(rstar: float, rho2: np.ndarray, d: np.ndarray) -> np.ndarray:
     dc = np.maximum(d, DMIN)
-    return 1.5 * math.pi * MU * rho2 ** 4 / (dc * (dc + rho2 ** 2 / (2.0 * rstar)) ** 2)
+    return 1.5 * math.pi * MU * rho2**4 / (dc * (dc + rho2**2 / (2.0 * rstar)) ** 2)
 
 
 def _impulse(mode: int, d0: float) -> tuple[np.ndarray, np.ndarray]:
@@ -66,14 +66,36 @@ def reynolds_speed_to_rest_at(mode: int, d0: float, d_rest: float) -> float:
     return float(np.interp(d_rest, g, left)) / BODY[mode][1]
 
 
-def run(run_liggghts, mode: int, x: float, d0: float, w0: float, nsteps: int, np_: int = 1,
-        subdir: str = "run"):
+def run(
+    run_liggghts,
+    mode: int,
+    x: float,
+    d0: float,
+    w0: float,
+    nsteps: int,
+    np_: int = 1,
+    subdir: str = "run",
+):
     rstar, meff = BODY[mode if mode < 2 else 1]
     dt = x * meff / c_lub(rstar)
-    out = run_liggghts(SCENE, vars=dict(mode=mode, r=R, mu=MU, dmin=DMIN, volume=VOLUME, kn=0.5,
-                                        dt=dt, d0=d0, w0=w0, nsteps=nsteps,
-                                        pgrid="2 1 1" if np_ > 1 else "* * *"),
-                       np=np_, subdir=subdir)
+    out = run_liggghts(
+        SCENE,
+        vars={
+            "mode": mode,
+            "r": R,
+            "mu": MU,
+            "dmin": DMIN,
+            "volume": VOLUME,
+            "kn": 0.5,
+            "dt": dt,
+            "d0": d0,
+            "w0": w0,
+            "nsteps": nsteps,
+            "pgrid": "2 1 1" if np_ > 1 else "* * *",
+        },
+        np=np_,
+        subdir=subdir,
+    )
     traj = np.loadtxt(out.file("traj.txt"))
     # state after the first step: gap x_1 and the approach speed of that step (x_0 - x_1)/dt
     return traj, traj[0, 1], (d0 - traj[0, 1]) / dt
@@ -85,7 +107,9 @@ def _ke_never_grows(ke: np.ndarray) -> bool:
 
 @pytest.mark.parametrize("mode", [0, 1], ids=["wall", "pair"])
 @pytest.mark.parametrize("x", [0.1, 1.0, 10.0])
-def test_approach_in_the_clamp_range_rests_at_the_reynolds_gap_at_any_dashpot_number(run_liggghts, mode, x):
+def test_approach_in_the_clamp_range_rests_at_the_reynolds_gap_at_any_dashpot_number(
+    run_liggghts, mode, x
+):
     # d < d_min all the way: c nearly constant, the implicit force keeps m* du = -c dd per step
     rstar, meff = BODY[mode]
     d0 = 0.8 * DMIN
@@ -97,15 +121,17 @@ def test_approach_in_the_clamp_range_rests_at_the_reynolds_gap_at_any_dashpot_nu
     gap, w, ke, n1 = t[:, 1], t[:, 2], t[:, 3], t[:, 4]
     assert np.all(gap > 0.0)
     assert _ke_never_grows(ke)
-    assert np.all(w[1:] >= -1e-12 * w0)               # never reverses: no sign flip
-    assert abs(w[-1]) < 1e-6 * w0                     # at rest
+    assert np.all(w[1:] >= -1e-12 * w0)  # never reverses: no sign flip
+    assert abs(w[-1]) < 1e-6 * w0  # at rest
     assert np.all(n1[2:] == 1.0)
     expected = reynolds_rest_gap(mode, d1, u1)
     assert gap[-1] == pytest.approx(expected, abs=2e-3 * DMIN), (gap[-1], expected)
 
 
 @pytest.mark.parametrize("mode", [0, 1], ids=["wall", "pair"])
-def test_approach_through_the_lubrication_range_converges_to_the_reynolds_solution(run_liggghts, mode):
+def test_approach_through_the_lubrication_range_converges_to_the_reynolds_solution(
+    run_liggghts, mode
+):
     # from 2 d_min at the speed that rests at d_min/2: c grows as the gap closes, the force of
     # a step uses the gap at its start (first order, under-damped approach)
     d0 = 2.0 * DMIN
@@ -118,10 +144,12 @@ def test_approach_through_the_lubrication_range_converges_to_the_reynolds_soluti
         err[x] = reynolds_rest_gap(mode, d1, u1) - gap[-1]
     assert 0.0 < err[0.1] < 0.03 * DMIN, err
     assert 0.0 < err[1.0] < 0.2 * DMIN, err
-    assert err[1.0] > 5.0 * err[0.1]                   # first order in the step
+    assert err[1.0] > 5.0 * err[0.1]  # first order in the step
 
 
-def test_chain_middle_sphere_counts_two_bridges_and_decays_monotonically_on_one_and_two_ranks(run_liggghts):
+def test_chain_middle_sphere_counts_two_bridges_and_decays_monotonically_on_one_and_two_ranks(
+    run_liggghts,
+):
     # two end spheres approach the middle one symmetrically at c_lub dt/m* = 10: the middle
     # sphere's two bridges give n = 2 for both bridges (count of the previous step, sent to ghost
     # atoms); on 2 ranks (box cut at x = 0) the end spheres see the middle one as a ghost and the

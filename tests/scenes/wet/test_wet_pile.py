@@ -4,13 +4,13 @@ Independent expectations: the bridge state of a pair is a function of its own hi
 position only, so the number of bridges and their total force at a fixed step must not depend on
 the number of MPI ranks; and a restart must reproduce every bridge exactly.
 """
+
 from __future__ import annotations
 
 from pathlib import Path
 
 import numpy as np
 import pytest
-
 from wet_scene_tools import run_expect_error
 
 HERE = Path(__file__).resolve().parent
@@ -27,7 +27,7 @@ def read_pairs(path: Path) -> dict[tuple[int, int], np.ndarray]:
     lines = path.read_text().splitlines()
     n = int(lines[3])
     out = {}
-    for row in lines[9:9 + n]:
+    for row in lines[9 : 9 + n]:
         v = np.array(row.split(), dtype=float)
         i, j = int(v[0]), int(v[1])
         if v[2] == 1.0:  # lb_state: bridges only
@@ -36,7 +36,7 @@ def read_pairs(path: Path) -> dict[tuple[int, int], np.ndarray]:
 
 
 def test_pile_same_bridges_on_1_and_2_ranks(run_liggghts):
-    vars_ = dict(nsteps=1500, out="p", mode=0, lb=1)
+    vars_ = {"nsteps": 1500, "out": "p", "mode": 0, "lb": 1}
     one = run_liggghts(PILE, vars_, np=1, subdir="np1")
     two = run_liggghts(PILE, vars_, np=2, subdir="np2")
     assert one.results["bridges"] > 3000  # pair bridges count twice, wall bridges once
@@ -47,9 +47,9 @@ def test_pile_same_bridges_on_1_and_2_ranks(run_liggghts):
 
 
 def test_restart_keeps_every_bridge_and_its_state(run_liggghts):
-    first = run_liggghts(PILE, dict(nsteps=1000, out="p", mode=0, lb=1), subdir="first")
+    first = run_liggghts(PILE, {"nsteps": 1000, "out": "p", "mode": 0, "lb": 1}, subdir="first")
     prefix = first.workdir / "p"
-    second = run_liggghts(PILE, dict(nsteps=0, out=prefix, mode=1, lb=1), subdir="second")
+    second = run_liggghts(PILE, {"nsteps": 0, "out": prefix, "mode": 1, "lb": 1}, subdir="second")
     before = read_pairs(first.file("p_0.pairs"))
     after = read_pairs(Path(f"{prefix}_1.pairs"))
     assert len(before) > 1000
@@ -61,6 +61,8 @@ def test_restart_keeps_every_bridge_and_its_state(run_liggghts):
 
 @pytest.mark.parametrize("content", [-0.01, 0.5])
 def test_liquid_content_outside_the_pendular_range_is_refused(tmp_path, content):
-    out = run_expect_error(PILE, dict(nsteps=0, out="p", mode=0, lb=1, content=content), tmp_path)
+    out = run_expect_error(
+        PILE, {"nsteps": 0, "out": "p", "mode": 0, "lb": 1, "content": content}, tmp_path
+    )
     assert "ERROR: cohesion liquid_bridge: liquidContent" in out
     assert "[0, 0.2]" in out

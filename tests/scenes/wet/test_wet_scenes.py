@@ -1,8 +1,10 @@
-"""Two-particle and sphere-wall liquid-bridge scenes with the pack's LIGGGHTS (cohesion liquid_bridge).
+"""Two-particle and sphere-wall liquid-bridge scenes with the pack's LIGGGHTS (cohesion
+liquid_bridge).
 
 References are independent of LIGGGHTS: the standalone evaluator (same kernel, tested against the
 exact Young-Laplace bridge in tests/python) and the Lian et al. (1993) rupture distance.
 """
+
 from __future__ import annotations
 
 import math
@@ -10,7 +12,6 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-
 from wet_scene_tools import col, evaluator_forces, read_pair_dump, run_expect_error
 
 HERE = Path(__file__).resolve().parent
@@ -21,9 +22,26 @@ D_RUPT = (1.0 + 0.5 * math.radians(THETA)) * VOLUME ** (1.0 / 3.0)
 
 
 def base_vars(**kw):
-    v = dict(r1=1e-3, r2=2e-3, theta_deg=THETA, gamma=GAMMA, mu=0.0, dmin=1e-5, volume=VOLUME,
-             v_out=0.05, v_in=-0.05, n_out=6000, n_in=3000, dt=1e-6, wall=0, mesh="none",
-             spectator=0, g3=1e-5, every=100, skin=5e-4)
+    v = {
+        "r1": 1e-3,
+        "r2": 2e-3,
+        "theta_deg": THETA,
+        "gamma": GAMMA,
+        "mu": 0.0,
+        "dmin": 1e-5,
+        "volume": VOLUME,
+        "v_out": 0.05,
+        "v_in": -0.05,
+        "n_out": 6000,
+        "n_in": 3000,
+        "dt": 1e-6,
+        "wall": 0,
+        "mesh": "none",
+        "spectator": 0,
+        "g3": 1e-5,
+        "every": 100,
+        "skin": 5e-4,
+    }
     v.update(kw)
     return v
 
@@ -34,16 +52,24 @@ def pair_series(run, i=1, j=2):
     for step, e in read_pair_dump(run.file("pairs.dump")):
         for r in e:
             if {int(r[col("id_i")]), int(r[col("id_j")])} == {i, j}:
-                rows.append([step, -r[col("delta")], r[col("lb_fstatic")], r[col("lb_fviscous")],
-                             r[col("lb_state")], r[col("fx")] * (1 if int(r[col("id_i")]) == i else -1),
-                             r[col("lb_drupt")]])
+                rows.append(
+                    [
+                        step,
+                        -r[col("delta")],
+                        r[col("lb_fstatic")],
+                        r[col("lb_fviscous")],
+                        r[col("lb_state")],
+                        r[col("fx")] * (1 if int(r[col("id_i")]) == i else -1),
+                        r[col("lb_drupt")],
+                    ]
+                )
     return np.array(rows)
 
 
 def test_quasi_static_pull_off_curve_formation_and_rupture(run_liggghts):
     run = run_liggghts(SCENE, base_vars(spectator=1))
     s = pair_series(run)
-    step, gap, fs, state = s[:, 0], s[:, 1], s[:, 2], s[:, 4]
+    gap, fs, state = s[:, 1], s[:, 2], s[:, 4]
     assert state[0] == 1.0 and gap[0] <= 0.0, "bridge must form on contact"
     assert s[0, 6] == pytest.approx(D_RUPT, rel=1e-12)
     alive = state == 1.0
@@ -69,21 +95,23 @@ def test_constant_speed_viscous_force_and_d_min_clamp(run_liggghts):
     v, dt, dmin, mu = 0.01, 1e-7, 1e-5, 0.1
     # out to d = 3e-5 and back to contact (d = 0 at the last step)
     n = int(round(3e-5 / (v * dt)))
-    run = run_liggghts(SCENE, base_vars(mu=mu, dmin=dmin, v_out=v, v_in=-v, n_out=n, n_in=n, dt=dt,
-                                        every=500))
+    run = run_liggghts(
+        SCENE, base_vars(mu=mu, dmin=dmin, v_out=v, v_in=-v, n_out=n, n_in=n, dt=dt, every=500)
+    )
     s = pair_series(run)
     step, gap, fs, fv = s[:, 0], s[:, 1], s[:, 2], s[:, 3]
-    out = (step > 0) & (step <= n)   # at step 0 (setup) fix move has not set the velocity yet
+    out = (step > 0) & (step <= n)  # at step 0 (setup) fix move has not set the velocity yet
     back = (step > n) & (step < 2 * n)
     # the model's implicit force c v_n/(1 + c dt/m*) (one bridge per particle, m* of the pair)
-    m1, m2 = (2500 * 4 / 3 * math.pi * r ** 3 for r in (1e-3, 2e-3))
+    m1, m2 = (2500 * 4 / 3 * math.pi * r**3 for r in (1e-3, 2e-3))
     meff = m1 * m2 / (m1 + m2)
     for sel, vn in ((out, v), (back, -v)):
-        ref_s, ref_v = evaluator_forces(1e-3, 2e-3, gap[sel], THETA, VOLUME, GAMMA, mu=mu, vn=vn, dmin=dmin,
-                                        dt=dt, meff=meff)
+        ref_s, ref_v = evaluator_forces(
+            1e-3, 2e-3, gap[sel], THETA, VOLUME, GAMMA, mu=mu, vn=vn, dmin=dmin, dt=dt, meff=meff
+        )
         np.testing.assert_allclose(fv[sel], ref_v, rtol=1e-7)
         np.testing.assert_allclose(fs[sel], ref_s, rtol=1e-7)
-    assert np.all(fv[out] > 0.0) and np.all(fv[back] < 0.0)   # opposes the relative motion
+    assert np.all(fv[out] > 0.0) and np.all(fv[back] < 0.0)  # opposes the relative motion
     # clamp: inside d_min the viscous force stays near its d_min value instead of growing as 1/d
     r_star = 1e-3 * 2e-3 / 3e-3
     near = out & (gap > 0.0) & (gap < 0.3 * dmin)
@@ -104,12 +132,14 @@ def test_sphere_wall_bridge_pull_off(run_liggghts, tmp_path, wall):
         tri = [(pts[0], pts[2], pts[1]), (pts[0], pts[3], pts[2])]
         lines = ["solid p"]
         for t in tri:
-            lines += ["facet normal -1 0 0", "outer loop"] + [f"vertex {x:.12g} {y:.12g} {z:.12g}" for x, y, z in t]
+            lines += ["facet normal -1 0 0", "outer loop"] + [
+                f"vertex {x:.12g} {y:.12g} {z:.12g}" for x, y, z in t
+            ]
             lines += ["endloop", "endfacet"]
         mesh.write_text("\n".join(lines + ["endsolid p"]) + "\n")
     run = run_liggghts(SCENE, base_vars(wall=wall, mesh=mesh, n_in=1000))
     p = np.loadtxt(run.file("particles.txt"))
-    step, gap, fx, nb = p[:, 0], p[:, 1], p[:, 2], p[:, 3]
+    gap, fx, nb = p[:, 1], p[:, 2], p[:, 3]
     alive = nb == 1.0
     assert alive[0], "bridge must form on contact with the wall"
     sel = alive & (gap > 0.0)
@@ -128,18 +158,23 @@ def test_setup_reports_the_dashpot_number_at_the_papers_values_without_a_warning
     m_star = 2500 * math.pi / 6 * (2e-3) ** 3 / 2
     expected = 6 * math.pi * 0.1 * (0.5e-3) ** 2 / 1e-5 * 2e-4 / m_star
     assert expected == pytest.approx(1.80, abs=0.005)
-    run = run_liggghts(SCENE, base_vars(r1=1e-3, r2=1e-3, mu=0.1, dmin=1e-5, dt=2e-4, n_out=0, n_in=0))
+    run = run_liggghts(
+        SCENE, base_vars(r1=1e-3, r2=1e-3, mu=0.1, dmin=1e-5, dt=2e-4, n_out=0, n_in=0)
+    )
     assert f"c*dt/m* = {expected:.3g} (types 1-1); implicit, stable at any dt" in run.output
-    assert not any(l.startswith("WARNING") and "viscous" in l for l in run.output.splitlines())
+    assert not any(ln.startswith("WARNING") and "viscous" in ln for ln in run.output.splitlines())
 
 
-@pytest.mark.parametrize("override, name", [
-    (dict(gamma=-0.1), "surfaceTension"),
-    (dict(mu=-1.0), "fluidViscosity"),
-    (dict(dmin=0.0), "minSeparationDistance"),
-    (dict(volume=0.0), "liquidBridgeVolume"),
-    (dict(theta_deg=95.0), "contactAngle"),
-])
+@pytest.mark.parametrize(
+    "override, name",
+    [
+        ({"gamma": -0.1}, "surfaceTension"),
+        ({"mu": -1.0}, "fluidViscosity"),
+        ({"dmin": 0.0}, "minSeparationDistance"),
+        ({"volume": 0.0}, "liquidBridgeVolume"),
+        ({"theta_deg": 95.0}, "contactAngle"),
+    ],
+)
 def test_bad_parameters_stop_liggghts_naming_the_parameter(tmp_path, override, name):
     out = run_expect_error(SCENE, base_vars(n_out=0, n_in=0, **override), tmp_path)
     assert f"ERROR: cohesion liquid_bridge: {name}" in out

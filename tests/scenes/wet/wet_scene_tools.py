@@ -1,5 +1,6 @@
 """Helpers for the wet (liquid-bridge) LIGGGHTS scenes: parse `dump local` of compute
 pair/gran/local and call the standalone evaluator build/liquid-bridge for the reference force."""
+
 from __future__ import annotations
 
 import sys
@@ -14,8 +15,22 @@ from liquid_bridge_eval import run_evaluator  # noqa: E402  (tests/python)
 
 # history layout of `pair_style gran model hooke/stiffness tangential history cohesion
 # liquid_bridge`: the cohesion values come first, then the tangential shear (3)
-HIST = ["lb_state", "lb_beta", "lb_slope", "lb_volume", "lb_drupt", "lb_fstatic", "lb_fviscous",
-        "lb_step", "lb_gap", "lb_rho2", "lb_invmass", "shear1", "shear2", "shear3"]
+HIST = [
+    "lb_state",
+    "lb_beta",
+    "lb_slope",
+    "lb_volume",
+    "lb_drupt",
+    "lb_fstatic",
+    "lb_fviscous",
+    "lb_step",
+    "lb_gap",
+    "lb_rho2",
+    "lb_invmass",
+    "shear1",
+    "shear2",
+    "shear3",
+]
 COLUMNS = ["id_i", "id_j", "periodic", "fx", "fy", "fz"] + HIST + ["delta"]
 
 
@@ -41,15 +56,36 @@ def col(name: str) -> int:
     return COLUMNS.index(name)
 
 
-def evaluator_forces(r1: float, r2: float, gaps: np.ndarray, theta_deg: float, volume: float,
-                     gamma: float, mu: float = 0.0, vn: float = 0.0, dmin: float = 1e-5,
-                     dt: float | None = None, meff: float | None = None):
+def evaluator_forces(
+    r1: float,
+    r2: float,
+    gaps: np.ndarray,
+    theta_deg: float,
+    volume: float,
+    gamma: float,
+    mu: float = 0.0,
+    vn: float = 0.0,
+    dmin: float = 1e-5,
+    dt: float | None = None,
+    meff: float | None = None,
+):
     """F_static and F_viscous of the evaluator at each gap (d < 0 is passed as 0 = contact);
     with dt and meff the implicit viscous force of the LIGGGHTS model (one bridge per particle)."""
     fs, fv = [], []
     for g in gaps:
-        out = run_evaluator(r1, r2, max(float(g), 0.0), theta_deg, volume, gamma, mu=mu, vn=vn, dmin=dmin,
-                            dt=dt, meff=meff)
+        out = run_evaluator(
+            r1,
+            r2,
+            max(float(g), 0.0),
+            theta_deg,
+            volume,
+            gamma,
+            mu=mu,
+            vn=vn,
+            dmin=dmin,
+            dt=dt,
+            meff=meff,
+        )
         fs.append(out["F_static"])
         fv.append(out["F_viscous_implicit" if dt is not None else "F_viscous"])
     return np.array(fs), np.array(fv)

@@ -20,6 +20,15 @@
 #       append "finished step STEP revolutions REVS" to RUNDIR/checkpoints.txt
 #   drum_run.sh clock FILE NAME
 #       write "variable NAME equal SECONDS" (wall clock) to FILE: the progress lines' chunk rate
+#   drum_run.sh outputs OUT RUNDIR DUMP_EXT PAIR_TIMES OUT_EVERY_REV RPM_SEED N_OUT N_ROT
+#       OUT gets the output schedule as LIGGGHTS variables (docs/drum-cases.md "Outputs"):
+#       pair_mode 0 (no pair dump), 1 (every output) or 2 (the steps of PAIR_TIMES: pair_next =
+#       the next of them after step, pair_now = 1 at one of them), pair_steps (their list), or
+#       a refusal for a DUMP_EXT other than dump, dump.gz, a bad PAIR_TIMES, or a RUNDIR too
+#       long for LIGGGHTS' gzip pipe.  PAIR_TIMES = all, none or comma-separated times in
+#       seconds of the paper's drum (60 s / RPM_SEED per revolution), each rounded to the
+#       nearest output step (a multiple of N_OUT = OUT_EVERY_REV revolutions); steps > N_ROT
+#       are dropped.
 #   drum_run.sh status RUNDIR
 #       print one word: none (no run), finished, resumable (a complete checkpoint), started
 #       (no complete checkpoint yet); used by the job chains (drum_chain.sh, drum_slurm.sh).
@@ -128,6 +137,49 @@ check() {
     put "$out"
 }
 
+# LIGGGHTS 3.8.0 opens a gzip dump with sprintf(buf[128], "gzip -6 > %s", file): the file
+# name (rundir + /particles_<step>.dump.gz) must stay under 117 characters
+GZ_RUNDIR_MAX=80
+
+outputs() {
+  out="$1" rundir="$2" ext="$3" times="$4" every="$5" rpm="$6" n_out="$7" n_rot="$8"
+  case "$ext" in
+    dump) ;;
+    dump.gz) [ "${#rundir}" -le "$GZ_RUNDIR_MAX" ] ||
+      refuse "$out" "dump_ext = dump.gz with rundir $rundir (${#rundir} characters): LIGGGHTS 3.8.0 takes gzip dump paths of at most $GZ_RUNDIR_MAX characters of folder; use a shorter -var rundir or -var dump_ext dump" ;;
+    *) refuse "$out" "dump_ext = $ext is unknown: allowed dump (text), dump.gz (gzip)" ;;
+  esac
+  case "$times" in
+    all)  printf 'variable pair_mode equal 1\nvariable pair_now equal 0\nvariable pair_steps string all\n' | put "$out"; return ;;
+    none) printf 'variable pair_mode equal 0\nvariable pair_now equal 0\nvariable pair_steps string none\n' | put "$out"; return ;;
+  esac
+  steps=$(printf '%s\n' "$times" | awk -F, -v every="$every" -v rpm="$rpm" -v n_out="$n_out" -v n_rot="$n_rot" '
+    function num(s) { return s ~ /^[+]?([0-9]+\.?[0-9]*|\.[0-9]+)([eE][-+]?[0-9]+)?$/ }
+    { for (i = 1; i <= NF; i++) {
+        if (!num($i)) { isbad = 1; bad = $i; exit }
+        k = int($i * rpm / 60.0 / every + 0.5); s = sprintf("%.0f", k * n_out)  # %.0f: mawk
+        if (s + 0 <= n_rot + 0 && !(s in seen)) { seen[s] = 1; list = list " " s }  # prints %d <= 2^31
+      } }
+    END { if (isbad) print "bad " bad; else print list }')
+  case "$steps" in bad*)
+    refuse "$out" "pair_times_s = $times: item '${steps#bad }' is not a time; allowed all, none or comma-separated times >= 0 in seconds of the 0.5 m drum at 1 rpm, e.g. 0,120,260" ;;
+  esac
+  steps=$(printf '%s\n' $steps | sort -n)
+  if [ -z "$steps" ]; then
+    printf 'variable pair_mode equal 0\nvariable pair_now equal 0\nvariable pair_steps string none\n' | put "$out"; return
+  fi
+  # next scheduled step after step: s1 + (s2 - s1)(step >= s1) + ... + (n_rot + 1 - sK)(step >= sK)
+  printf '%s\n' $steps | awk -v last="$((n_rot + 1))" '
+    { s[NR] = $1 }
+    END { nx = sprintf("%.0f", s[1]); now = "0"; list = ""
+          for (i = 1; i <= NR; i++) {
+            d = (i < NR ? s[i + 1] : last) - s[i]
+            nx = nx sprintf("+%.0f*(step>=%.0f)", d, s[i]); now = now sprintf("+(step==%.0f)", s[i])
+            list = list (i > 1 ? " " : "") s[i] }
+          printf "variable pair_mode equal 2\nvariable pair_next equal %s\n", nx
+          printf "variable pair_now equal %s\nvariable pair_steps string \"%s\"\n", now, list }' | put "$out"
+}
+
 cmd="${1:-}"
 [ $# -gt 0 ] && shift
 case "$cmd" in
@@ -152,6 +204,7 @@ case "$cmd" in
     printf 'checkpoint step %s revolutions %s file %s bytes %s\n' "$step" "$revs" "$(basename "$file")" "$size" \
       >> "$rundir/checkpoints.txt" ;;
   finish) printf 'finished step %s revolutions %s\n' "$2" "$3" >> "$1/checkpoints.txt" ;;
+  outputs) outputs "$@" ;;
   status) status "$1" ;;
   clock)  # FILE NAME: FILE = "variable NAME equal <wall-clock seconds>"
     printf 'variable %s equal %s\n' "$2" "$(date +%s.%N 2>/dev/null || date +%s)" > "$1" ;;

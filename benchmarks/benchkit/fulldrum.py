@@ -22,7 +22,7 @@ from .measure import Variant, as_dict, interleave
 N_SMALL, N_LARGE = states.SEED_N_SMALL, states.SEED_N_LARGE
 CASE_COMMAND = (
     "build/liggghts -in cases/drum_dry.in -var preset full -var revolutions 0 "
-    "-var rundir runs/full_settle"
+    "-var dump_ext dump -var rundir runs/full_settle"
 )
 
 # (name, model, wet, dry walls, ranks, walls): stock easo cannot take wet walls in LIGGGHTS

@@ -90,8 +90,9 @@ def demo_state(cache: Path, preset: str = "demo") -> Path:
             "revolutions": 0,
             "rundir": rundir,
             "meshdir": mesh.parent,
-            "overwrite": 1,
-        },  # a folder left by an earlier attempt is replaced
+            "overwrite": 1,  # a folder left by an earlier attempt is replaced
+            "dump_ext": "dump",
+        },  # a text particles_0.dump
         cache / f"make_{preset}",
         parse=False,
     )

@@ -215,8 +215,10 @@ def run_case(
     model: str,
     walls: str = "primitive",
     timeout: float = 900.0,
+    extra: tuple[str, ...] = (),
 ) -> tuple[Path, str]:
-    """Run cases/<case>.in in `workdir` (not in the repo); return (run folder, screen output)."""
+    """Run cases/<case>.in in `workdir` (not in the repo) with the -var NAME VALUE pairs of
+    `extra`; return (run folder, screen output)."""
     binary = liggghts_binary()
     if not binary.exists():
         raise FileNotFoundError(f"LIGGGHTS binary {binary} not found: build it or set LIGGGHTS_BIN")
@@ -244,6 +246,7 @@ def run_case(
         "-var",
         "rundir",
         str(rundir),
+        *extra,
     ]
     if np_ranks > 1:
         mpirun = shutil.which("mpirun")

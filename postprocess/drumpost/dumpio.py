@@ -81,24 +81,27 @@ class _GzipStream(io.RawIOBase):
         return True
 
     def read(self, size: int = -1) -> bytes:
-        out = b""
-        while not self.done and (size < 0 or len(out) < size):
+        out: List[bytes] = []  # joined once: no quadratic copying of a growing bytes object
+        have = 0
+        while not self.done and (size < 0 or have < size):
             data = self.raw.read(self.chunk)
             if not data:
                 if not self.dec.eof:
                     self.cut = "the gzip stream is cut short"
                 self.done = True
                 break
+            before = len(out)
             try:
-                out += self.dec.decompress(data)
+                out.append(self.dec.decompress(data))
                 while self.dec.eof and self.dec.unused_data:  # next member
                     rest = self.dec.unused_data
                     self.dec = zlib.decompressobj(wbits=31)
-                    out += self.dec.decompress(rest)
+                    out.append(self.dec.decompress(rest))
             except zlib.error as exc:
                 self.cut = f"the gzip stream is corrupt ({exc})"
                 self.done = True
-        return out
+            have += sum(len(b) for b in out[before:])
+        return b"".join(out)
 
     def close(self) -> None:
         self.raw.close()
@@ -135,8 +138,8 @@ class _LineReader:
         self.lineno = 0
         self.last_unterminated = False
 
-    def _fill(self) -> None:
-        data = self.fh.read(self.chunk)
+    def _fill(self, size: int = 0) -> None:
+        data = self.fh.read(max(self.chunk, size))
         if not data:
             self.eof = True
         self.buf = self.buf[self.pos :] + data
@@ -169,8 +172,10 @@ class _LineReader:
             return []
         count = self.buf.count(b"\n", self.pos)
         while count < n and not self.eof:
-            self._fill()
-            count = self.buf.count(b"\n", self.pos)
+            # read about what the missing lines need at once; count only the new bytes
+            have = len(self.buf) - self.pos
+            self._fill(int((n - count) * (have / count if count else 0) * 1.05))
+            count += self.buf.count(b"\n", have)
         rest = self.buf[self.pos :]
         if count >= n:
             parts = rest.split(b"\n", n)

@@ -14,7 +14,7 @@ from typing import Dict, List, Optional, Sequence
 
 import numpy as np
 from matplotlib.collections import EllipseCollection, LineCollection
-from matplotlib.colors import Normalize
+from matplotlib.colors import Normalize, to_rgba_array
 from matplotlib.figure import Figure
 from matplotlib.patches import Circle, Patch
 
@@ -62,7 +62,9 @@ def draw_particles(
     d = 2e3 * species.radii(frame)
     large = species.is_large(frame)
     order = np.argsort(-geometry.axial(frame.pos), kind="stable")
-    cols = np.where(large[order], LARGE_COLOUR, SMALL_COLOUR)
+    # one RGBA row per particle from the two species colours (not one colour name each,
+    # which matplotlib would convert particle by particle)
+    cols = to_rgba_array([SMALL_COLOUR, LARGE_COLOUR])[large[order].astype(np.intp)]
     ec = EllipseCollection(
         d[order],
         d[order],

@@ -11,10 +11,9 @@ import numpy as np
 from .errors import DrumpostError, PathLike
 from .geometry import DrumGeometry
 from .outputs import read_csv
-from .progress import frames_with_progress
+from .parallel import frame_values
 from .runinfo import TimeAxis
 from .runmeta import OutputSchedule
-from .segregation import segregation_of_frame
 from .species import SpeciesSpec
 
 __all__ = ["Series", "segregation_series", "series_from_csv", "CSV_COLUMNS"]
@@ -59,19 +58,13 @@ def segregation_series(
         raise DrumpostError("no particle dump files given")
     ta = time_axis or TimeAxis()
     rows: Dict[int, Dict[str, object]] = {}
-    for p, fr in frames_with_progress(paths, f"S(t) {label}", progress):
+    spec = (species, geometry, cell, origin)
+    for p, step, dump_time, S in frame_values(paths, f"S(t) {label}", progress, spec):
         if schedule is not None:
-            schedule.check(fr.step, p, fr.time)
-        t = ta.time(fr.step, fr.time)
-        # an empty frame (dump written before the particles exist) has no S: empty field
-        S = segregation_of_frame(fr, species, geometry, cell, origin).index() if fr.n else None
+            schedule.check(step, p, dump_time)
+        t = ta.time(step, dump_time)
         # a step read twice (a resumed run's appended frames): the later one wins
-        rows[fr.step] = {
-            "step": fr.step,
-            "time": t,
-            "revolutions": ta.revolutions(fr.step, t),
-            "S": S,
-        }
+        rows[step] = {"step": step, "time": t, "revolutions": ta.revolutions(step, t), "S": S()}
     return Series(label=label, rows=[rows[s] for s in sorted(rows)])
 
 

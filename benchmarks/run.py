@@ -19,6 +19,10 @@ valgrind --tool=callgrind (noise-free). Groups:
             dry and wet, primitive vs mesh walls; the case's fill + settle time
   fullcg    instructions by function (pair loop, walls, neighbour lists, move/mesh, ...) over
             a few steps of the full drum (callgrind)
+  fullpost  drumpost on real full-drum frames (--frames-from, a rotation slice of the full
+            case): CPU seconds per particle frame (read + S) and pair frame (read + force
+            network statistics), the drumpost commands on the slice, a full run's frames in
+            total, and the disk use of a full case (gzip frame sizes x the case's schedule)
   scaling   paper estimate for 2..128 ranks from the full-drum state (load imbalance of equal
             and of balanced slabs and x-z grids, ghost layers) and the 1-rank time per step
 
@@ -47,11 +51,11 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 import contextlib
 
-from benchkit import callgrind, fulldrum, report, scaling, states  # noqa: E402
+from benchkit import callgrind, fulldrum, fullpost, report, scaling, states  # noqa: E402
 from benchkit.liggghts import REPO, SCENES, liggghts_binary  # noqa: E402
 from benchkit.measure import Variant, as_dict, interleave, ratio  # noqa: E402
 
-GROUPS = ("models", "callgrind", "mpi", "mpiwork", "tune", "full", "fullcg", "scaling")
+GROUPS = ("models", "callgrind", "mpi", "mpiwork", "tune", "full", "fullcg", "scaling", "fullpost")
 SEED_STEPS = 1.8e6
 SEED_DT = 2.0e-4
 SEED_T = SEED_STEPS * SEED_DT  # 360 s simulated
@@ -77,6 +81,7 @@ class Config:
     full_reps: int = 2
     full_cg_steps: int = 20
     full_from: Path | None = None  # a settled full case run folder (--full-from)
+    frames_from: Path | None = None  # real full-drum frames, a rotation slice (--frames-from)
 
 
 QUICK = Config(
@@ -459,6 +464,10 @@ def group_fullcg(cfg: Config, cache: Path, work: Path, rows: list, raw: dict) ->
     fulldrum.breakdown(cfg, cache, work, rows, raw, cfg.full_from)
 
 
+def group_fullpost(cfg: Config, cache: Path, work: Path, rows: list, raw: dict) -> None:
+    fullpost.group(cfg, work / "fullpost", rows, raw, cfg.frames_from)
+
+
 def group_scaling(cfg: Config, cache: Path, work: Path, rows: list, raw: dict) -> None:
     """Paper estimate for more ranks, from the full-drum state and the measured 1-rank slice
     (of this invocation or of the previous results.json in the same folder)."""
@@ -567,6 +576,7 @@ RUNNERS = {
     "full": group_full,
     "fullcg": group_fullcg,
     "scaling": group_scaling,
+    "fullpost": group_fullpost,
 }
 
 
@@ -594,6 +604,14 @@ def _parser() -> argparse.ArgumentParser:
         metavar="RUN_FOLDER",
         help="settled full-drum case run (its particles_0.dump) for the full, fullcg and "
         "scaling groups: " + fulldrum.CASE_COMMAND,
+    )
+    ap.add_argument(
+        "--frames-from",
+        type=Path,
+        default=None,
+        metavar="FOLDER",
+        help="particle and pair dumps of a rotation slice of the full case for the "
+        'fullpost group (docs/drum-cases.md "Outputs")',
     )
     ap.add_argument(
         "--markdown",
@@ -639,6 +657,8 @@ def main(argv: list[str] | None = None) -> int:
         cfg = replace(cfg, reps=args.reps, bed_reps=args.reps)
     if args.full_from:
         cfg = replace(cfg, full_from=args.full_from.resolve())
+    if args.frames_from:
+        cfg = replace(cfg, frames_from=args.frames_from.resolve())
     groups = (
         args.groups.split(",")
         if args.groups

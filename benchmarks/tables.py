@@ -187,6 +187,8 @@ TABLES: dict[str, Callable[[], str]] = {
     "bench-scaling": bench_table(
         "scaling", lambda rs: pivot(rs, ".", _scaling_cell, "ranks, grid", _scene_short)
     ),
+    "bench-fullpost": bench_table("fullpost", listing),
+    "fullpost-disk": bench_table("fullpost", lambda rs: listing(rs, "disk|frame, gzip")),
     "bench-duration": lambda: duration(json.loads(RESULTS.read_text())),
     "ladder-dry": lambda: ladder_markdown(FIGURES / "accuracy_ladder.csv"),
     "ladder-wet": lambda: ladder_markdown(FIGURES / "accuracy_ladder_wet.csv"),

@@ -78,12 +78,12 @@ def _per_frame(frames: Path) -> dict:
     statistics), with the library calls of the drumpost commands."""
     from drumpost.forces import build_networks, network_stats
     from drumpost.frames import load_particle_frames
+    from drumpost.geometry import DrumGeometry
     from drumpost.pairs import history_names_for, iter_pair_frames
     from drumpost.parallel import s_columns
     from drumpost.particles import iter_particle_frames
     from drumpost.runfolder import discover_run
     from drumpost.runmeta import resolve_radius, run_log
-    from drumpost.geometry import DrumGeometry
     from drumpost.segregation import segregation_of_frame
     from drumpost.species import SpeciesSpec
 
@@ -95,7 +95,7 @@ def _per_frame(frames: Path) -> dict:
     out: dict = {"particles": [], "pairs": [], "S": []}
     for p in run.particles:
         w, c, s = _timed(
-            lambda: segregation_of_frame(
+            lambda p=p: segregation_of_frame(
                 next(iter_particle_frames([p], columns=s_columns(sp))), sp, geo
             ).index()
         )
@@ -108,7 +108,7 @@ def _per_frame(frames: Path) -> dict:
         return network_stats(build_networks(pf, fr, geo), fr, sp), pf.n
 
     for q in run.pairs:
-        w, c, (_, n) = _timed(lambda: pair(q))
+        w, c, (_, n) = _timed(lambda q=q: pair(q))
         out["pairs"].append(
             {"file": q.name, "bytes": q.stat().st_size, "entries": n, "wall": w, "cpu": c}
         )

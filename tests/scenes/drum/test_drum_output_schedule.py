@@ -7,6 +7,7 @@ each time of pair_times_s (seconds of the paper's drum, 60 s per revolution), ti
 rotation dropped. The rotation runs in chunks ending at every output step, so that a scheduled
 and an unscheduled output both fall on a chunk boundary (a new chunk's setup).
 """
+
 from __future__ import annotations
 
 import gzip
@@ -15,9 +16,8 @@ import re
 import subprocess
 from pathlib import Path
 
-import pytest
-
 import drum_outputs as do
+import pytest
 from drum_outputs import PRESET
 
 D = do.preset_value(PRESET, "D")
@@ -33,8 +33,17 @@ def _step(name: str) -> int:
 @pytest.fixture(scope="module")
 def scheduled_run(tmp_path_factory: pytest.TempPathFactory) -> Path:
     work = tmp_path_factory.mktemp("sched")
-    extra = ("-var", "pair_times_s", ",".join(f"{t:g}" for t in TIMES), "-var", "dump_ext",
-             "dump.gz", "-var", "checkpoint_every_rev", repr(EVERY))
+    extra = (
+        "-var",
+        "pair_times_s",
+        ",".join(f"{t:g}" for t in TIMES),
+        "-var",
+        "dump_ext",
+        "dump.gz",
+        "-var",
+        "checkpoint_every_rev",
+        repr(EVERY),
+    )
     rundir, _ = do.run_case("drum_dry", PRESET, work, 1, "lsd", "primitive", extra=extra)
     return rundir
 
@@ -66,10 +75,13 @@ def test_scheduled_frames_are_gzip_frames_of_their_step(scheduled_run: Path) -> 
         assert int(head[3]) > 0  # particles / contacts of the settled bed
 
 
-@pytest.mark.parametrize("var, value, words", [
-    ("pair_times_s", "0,x", ("pair_times_s", "'x'", "not a time")),
-    ("dump_ext", "gz", ("dump_ext", "gz", "allowed dump", "dump.gz")),
-])
+@pytest.mark.parametrize(
+    "var, value, words",
+    [
+        ("pair_times_s", "0,x", ("pair_times_s", "'x'", "not a time")),
+        ("dump_ext", "gz", ("dump_ext", "gz", "allowed dump", "dump.gz")),
+    ],
+)
 def test_bad_schedule_is_refused_before_the_fill(tmp_path: Path, var, value, words) -> None:
     with pytest.raises(RuntimeError) as err:
         do.run_case("drum_dry", PRESET, tmp_path, 1, "lsd", extra=("-var", var, value))
@@ -84,7 +96,21 @@ def test_schedule_of_another_drum_is_the_same_revolutions(tmp_path: Path) -> Non
     period, dt, every = 60.0 * math.sqrt(0.2 / 0.5), 1.0e-5, 1.0 / 30.0
     n_out, n_rot = round(every * period / dt), round(6 * period / dt)
     out = tmp_path / "schedule.in"
-    subprocess.run(["sh", str(do.CASES / "drum_run.sh"), "outputs", str(out), "runs/x", "dump.gz",
-                    "120,260,340,360,400", repr(every), "1", str(n_out), str(n_rot)], check=True)
+    subprocess.run(
+        [
+            "sh",
+            str(do.CASES / "drum_run.sh"),
+            "outputs",
+            str(out),
+            "runs/x",
+            "dump.gz",
+            "120,260,340,360,400",
+            repr(every),
+            "1",
+            str(n_out),
+            str(n_rot),
+        ],
+        check=True,
+    )
     steps = re.search(r'pair_steps string "([\d ]+)"', out.read_text()).group(1).split()
     assert [int(s) for s in steps] == [k * n_out for k in (60, 130, 170, 180)]

@@ -23,7 +23,11 @@ valgrind --tool=callgrind (noise-free). Groups:
             case): CPU seconds per particle frame (read + S) and pair frame (read + force
             network statistics), the drumpost commands on the slice, a full run's frames in
             total, and the disk use of a full case (gzip frame sizes x the case's schedule)
-  scaling   paper estimate for 2..128 ranks from the full-drum state (load imbalance of equal
+  fullmpi   the full drum on 1 and 2 ranks, dry and wet, interleaved (1, 2, 1, 2, ...): wall
+            time per rotating step, speedup, LIGGGHTS' timing breakdown (--full-from)
+  fullmpiwork  per-rank instructions (callgrind) of the full drum on 1, 2 and 4 ranks against
+            the work model of the scaling group (each rank's share, imbalance, ghost cost)
+  scaling   work model for 2..128 ranks from the full-drum state (load imbalance of equal
             and of balanced slabs and x-z grids, ghost layers) and the 1-rank time per step
 
 Running a subset (--groups) keeps the other groups' rows of an existing results.json.
@@ -51,11 +55,23 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 import contextlib
 
-from benchkit import callgrind, fulldrum, fullpost, report, scaling, states  # noqa: E402
+from benchkit import callgrind, fulldrum, fullmpi, fullpost, report, scaling, states  # noqa: E402
 from benchkit.liggghts import REPO, SCENES, liggghts_binary  # noqa: E402
 from benchkit.measure import Variant, as_dict, interleave, ratio  # noqa: E402
 
-GROUPS = ("models", "callgrind", "mpi", "mpiwork", "tune", "full", "fullcg", "scaling", "fullpost")
+GROUPS = (
+    "models",
+    "callgrind",
+    "mpi",
+    "mpiwork",
+    "tune",
+    "full",
+    "fullcg",
+    "fullmpi",
+    "fullmpiwork",
+    "scaling",
+    "fullpost",
+)
 SEED_STEPS = 1.8e6
 SEED_DT = 2.0e-4
 SEED_T = SEED_STEPS * SEED_DT  # 360 s simulated
@@ -80,6 +96,9 @@ class Config:
     full_steps: int = 200
     full_reps: int = 2
     full_cg_steps: int = 20
+    fullmpi_steps: int = 100
+    fullmpi_reps: int = 4
+    fullmpi_cg_ranks: tuple[int, ...] = (2, 4)
     full_from: Path | None = None  # a settled full case run folder (--full-from)
     frames_from: Path | None = None  # real full-drum frames, a rotation slice (--frames-from)
 
@@ -468,6 +487,14 @@ def group_fullpost(cfg: Config, cache: Path, work: Path, rows: list, raw: dict) 
     fullpost.group(cfg, work / "fullpost", rows, raw, cfg.frames_from)
 
 
+def group_fullmpi(cfg: Config, cache: Path, work: Path, rows: list, raw: dict) -> None:
+    fullmpi.speedup(cfg, cache, work, rows, raw, cfg.full_from)
+
+
+def group_fullmpiwork(cfg: Config, cache: Path, work: Path, rows: list, raw: dict) -> None:
+    fullmpi.rank_work(cfg, cache, work, rows, raw, cfg.full_from)
+
+
 def group_scaling(cfg: Config, cache: Path, work: Path, rows: list, raw: dict) -> None:
     """Paper estimate for more ranks, from the full-drum state and the measured 1-rank slice
     (of this invocation or of the previous results.json in the same folder)."""
@@ -497,7 +524,7 @@ PAPER_GRIDS = [
     (8, 1, 8),
     (16, 1, 8),
 ]
-C_GHOST = 0.3  # cost of a ghost particle per step / cost of a local one (assumption, README)
+BISECTION_RANKS = [16, 64, 128]
 
 
 def _paper_scaling(state: Path, t1: float | None, dt_case: float, rows: list, raw: dict) -> None:
@@ -511,16 +538,30 @@ def _paper_scaling(state: Path, t1: float | None, dt_case: float, rows: list, ra
         ("mixed bed, inclined 30 deg, fix balance/slab", True, 30.0, True),
     ):
         est = scaling.estimate(
-            x, r, box, PAPER_GRIDS, c_ghost=C_GHOST, mixed=mixed, tilt_deg=tilt, balanced=bal
+            x,
+            r,
+            box,
+            PAPER_GRIDS,
+            c_ghost=scaling.C_GHOST,
+            mixed=mixed,
+            tilt_deg=tilt,
+            balanced=bal,
         )
+        names = [f"{e.ranks} ranks grid {' '.join(map(str, e.grid))}" for e in est]
+        if bal:  # a non-tensor decomposition for comparison (not in LIGGGHTS 3.8.0)
+            rcb = scaling.estimate_bisection(
+                x, r, BISECTION_RANKS, c_ghost=scaling.C_GHOST, mixed=mixed, tilt_deg=tilt
+            )
+            est += rcb
+            names += [f"{e.ranks} ranks bisection (not in 3.8.0)" for e in rcb]
         raw[f"scaling/paper/{label}"] = [e.__dict__ for e in est]
-        for e in est:
+        for e, name in zip(est, names):
             hours = (t1 * SEED_T / dt_case / (e.ranks * e.efficiency) / 3600.0) if t1 else None
             rows.append(
                 report.row(
                     "scaling",
                     f"full drum, {label} (paper)",
-                    f"{e.ranks} ranks grid {' '.join(map(str, e.grid))}",
+                    name,
                     e.efficiency,
                     "eff",
                     f"imbalance {e.imbalance:.2f}, "
@@ -575,6 +616,8 @@ RUNNERS = {
     "tune": group_tune,
     "full": group_full,
     "fullcg": group_fullcg,
+    "fullmpi": group_fullmpi,
+    "fullmpiwork": group_fullmpiwork,
     "scaling": group_scaling,
     "fullpost": group_fullpost,
 }
@@ -602,8 +645,8 @@ def _parser() -> argparse.ArgumentParser:
         type=Path,
         default=None,
         metavar="RUN_FOLDER",
-        help="settled full-drum case run (its particles_0.dump) for the full, fullcg and "
-        "scaling groups: " + fulldrum.CASE_COMMAND,
+        help="settled full-drum case run (its particles_0.dump) for the full, fullcg, "
+        "fullmpi, fullmpiwork and scaling groups: " + fulldrum.CASE_COMMAND,
     )
     ap.add_argument(
         "--frames-from",

@@ -184,6 +184,10 @@ TABLES: dict[str, Callable[[], str]] = {
     "bench-fullcg": bench_table(
         "fullcg", lambda rs: pivot(_nonzero(rs), ".", first="inclusive share")
     ),
+    "bench-fullmpi": bench_table("fullmpi", listing),
+    "bench-fullmpiwork": bench_table(
+        "fullmpiwork", lambda rs: pivot(rs, ".", first="work model against callgrind")
+    ),
     "bench-scaling": bench_table(
         "scaling", lambda rs: pivot(rs, ".", _scaling_cell, "ranks, grid", _scene_short)
     ),

@@ -24,6 +24,7 @@ class Variant:
     script: Path
     variables: dict[str, object]
     np: int = 1
+    copies: int = 1  # > 1: that many independent runs at once (the slowest is recorded)
 
 
 @dataclass
@@ -32,6 +33,7 @@ class Series:
     np: int
     loop: list[float] = field(default_factory=list)  # LIGGGHTS Loop time [s]
     cpu: list[float] = field(default_factory=list)  # process CPU [s] (incl. setup)
+    wall: list[float] = field(default_factory=list)  # process wall time [s] (incl. setup)
     parts: list[dict[str, float]] = field(default_factory=list)
     steps: int = 0
     atoms: int = 0
@@ -83,7 +85,7 @@ def interleave(
                 if s.error is not None:
                     continue
                 try:
-                    r = run_scene(v.script, v.variables, workdir / f"{v.name}_{rep}", np=v.np)
+                    r = _run(v, workdir / f"{v.name}_{rep}")
                 except LiggghtsError as exc:
                     lines = str(exc).splitlines()
                     s.error = (lines[1] if len(lines) > 1 else lines[0])[:300]
@@ -92,9 +94,25 @@ def interleave(
     return series
 
 
+def _run(v: Variant, workdir: Path) -> RunResult:
+    if v.copies == 1:
+        return run_scene(v.script, v.variables, workdir, np=v.np)
+    from concurrent.futures import ThreadPoolExecutor
+
+    with ThreadPoolExecutor(v.copies) as ex:
+        res = list(
+            ex.map(
+                lambda i: run_scene(v.script, v.variables, workdir / f"copy{i}", np=v.np),
+                range(v.copies),
+            )
+        )
+    return max(res, key=lambda r: r.loop_time)
+
+
 def _add(s: Series, r: RunResult) -> None:
     s.loop.append(r.loop_time)
     s.cpu.append(r.cpu)
+    s.wall.append(r.wall)
     s.parts.append(r.parts)
     s.steps, s.atoms = r.steps, r.atoms
     s.neigh_builds, s.neighbors, s.imbalance = r.neigh_builds, r.neighbors, r.imbalance
@@ -123,4 +141,6 @@ def ratio(num: Series, den: Series) -> dict[str, object]:
 
 
 def as_dict(series: Mapping[str, Series]) -> dict[str, object]:
-    return {k: {**s.summary(), "loop": s.loop, "cpu": s.cpu} for k, s in series.items()}
+    return {
+        k: {**s.summary(), "loop": s.loop, "cpu": s.cpu, "wall": s.wall} for k, s in series.items()
+    }

@@ -81,3 +81,22 @@ def test_json_matches_csv(quick_run: Path) -> None:
     table = (quick_run / "table.txt").read_text().splitlines()
     assert table[0].split() == COLUMNS
     assert len(table) == n_csv + 2
+
+
+def test_full_drum_groups_without_a_settled_run_say_so(tmp_path: Path) -> None:
+    """The full-drum groups need --full-from (a settled case run): without it they run nothing
+    and leave a 'skipped' row and a message naming the option."""
+    groups = "fullmpi,fullmpiwork,scaling"
+    proc = subprocess.run(
+        [sys.executable, str(RUN), "--groups", groups, "--out", str(tmp_path)],
+        cwd=REPO,
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    for g in groups.split(","):
+        assert f"group {g} not run: needs --full-from" in proc.stderr
+    rows = json.loads((tmp_path / "results.json").read_text())["rows"]
+    assert sorted(r["group"] for r in rows) == sorted(groups.split(","))
+    assert all(r["quantity"] == "skipped" and r["value"] is None for r in rows)

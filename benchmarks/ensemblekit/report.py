@@ -10,6 +10,8 @@ from pathlib import Path
 
 import numpy as np
 
+from drumpost.significance import Estimate, compare
+
 from .config import RESTITUTION, Setting, Study
 from .member import read_result
 from .stats import SettingStats, errors_against, mean_se, member_curves, plateau, reference_stages
@@ -102,6 +104,7 @@ def _row(x: SettingSummary, ref: SettingSummary | None) -> dict:
         "dS_steady_se": math.nan,
         "welch": "",
         "ke_over_ref": math.nan,
+        "ke_welch": "",
         "within_1se": "n/a",
         "within_noise": "n/a",
         "commit": m[0]["commit"],
@@ -119,6 +122,7 @@ def _row(x: SettingSummary, ref: SettingSummary | None) -> dict:
         )
     elif ref is not None:
         e = errors_against(x.stats, ref.stats)
+        ke_cmp = _ke_comparison(row, ref.row)
         row.update(
             z_rms=e.z_rms,
             z_null=e.z_null,
@@ -127,10 +131,32 @@ def _row(x: SettingSummary, ref: SettingSummary | None) -> dict:
             dS_steady_se=e.d_steady_se,
             welch=e.welch,
             ke_over_ref=ke / ref.row["ke_mean_J"],
+            ke_welch=ke_cmp.describe("KE", "KE_ref") if ke_cmp else "n/a",
             within_1se=e.within,
-            within_noise=e.within_noise,
+            within_noise=_noise_verdict(e.within_noise, ke_cmp),
         )
     return row
+
+
+def _ke_comparison(row: dict, ref: dict):
+    """Welch comparison of the members' mean kinetic energy with the reference's (95 %), or
+    None with fewer than two members on either side."""
+    if row["members"] < 2 or ref["members"] < 2 or not np.isfinite(row["ke_se_J"]):
+        return None
+    a = Estimate(row["ke_mean_J"], row["ke_se_J"], row["members"] - 1, row["members"], "ensemble")
+    b = Estimate(ref["ke_mean_J"], ref["ke_se_J"], ref["members"] - 1, ref["members"], "ensemble")
+    return compare(a, b)
+
+
+def _noise_verdict(s_verdict: str, ke_cmp) -> str:
+    """Within the noise = S(t) within the noise (stats.errors_against) and the kinetic energy
+    of the bed not resolved from the reference's: a setting that moves the bed's motion by a
+    resolved amount is not accepted even when S cannot see it."""
+    if s_verdict != "yes":
+        return s_verdict
+    if ke_cmp is None:
+        return "n/a"
+    return "no" if ke_cmp.resolved else "yes"
 
 
 def write_aggregates(study: Study, results: Path, case: str) -> list[SettingSummary]:
@@ -179,7 +205,7 @@ def markdown_table(sums: list[SettingSummary]) -> str:
     head = (
         "| dt / t_crit | k_n factor | k_n [N/m] | dt [s] | members | CPU per member [s] "
         "| steady S ± SE | ΔS_steady ± SE (95 % CI verdict) | z_rms [SE_ref] (noise z_null) "
-        "| z_comb | KE / KE_ref | mean / max overlap / d_small | bridges "
+        "| z_comb | KE / KE_ref (95 % CI verdict) | mean / max overlap / d_small | bridges "
         "| restitution error of one collision | within 1 SE | within the noise |"
     )
     lines = [head, "|" + "---|" * (head.count("|") - 1)]
@@ -205,7 +231,7 @@ def markdown_table(sums: list[SettingSummary]) -> str:
             "-" if ref else f"{_n(r['dS_steady'], '+.4f')} ± {_n(r['dS_steady_se'], '.4f')}{welch}",
             z,
             "-" if ref else _n(r["z_comb_rms"], ".2f"),
-            _n(r["ke_over_ref"], ".3f"),
+            _n(r["ke_over_ref"], ".3f") + (f" ({r['ke_welch']})" if r.get("ke_welch") else ""),
             ov,
             f"{r['bridges_mean']:.0f}",
             f"{100 * r['restitution_err_min']:+.2f} .. {100 * r['restitution_err_max']:+.2f} %",

@@ -13,6 +13,7 @@ import hashlib
 import json
 import math
 import sys
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -43,7 +44,9 @@ def _study() -> Study:
     )
 
 
-def _write_member(root: Path, name: str, S: np.ndarray, cpu: float, dt_steps: int) -> None:
+def _write_member(
+    root: Path, name: str, S: np.ndarray, cpu: float, dt_steps: int, ke: float = 1e-6
+) -> None:
     d = root / name
     d.mkdir(parents=True)
     with open(d / "S.csv", "w", newline="") as fh:
@@ -57,7 +60,7 @@ def _write_member(root: Path, name: str, S: np.ndarray, cpu: float, dt_steps: in
         "status": "complete",
         "files": files,
         "cpu_s": cpu,
-        "ke_mean_J": 1e-6,
+        "ke_mean_J": ke,
         "kn": 80.0,
         "dt": 1e-4,
         "rotation_steps": 60 * dt_steps,
@@ -118,3 +121,22 @@ def test_noise_level_of_z_is_that_of_two_ensembles_of_one_setting() -> None:
         z2 = (a.mean(1) - b.mean(1)) ** 2 / (a.var(1, ddof=1) / k_ref)
         assert math.sqrt(z2.mean()) == pytest.approx(z_null(k_ref, k), rel=0.05)
     assert math.isnan(z_null(3, 5))
+
+
+def test_a_resolved_change_of_the_kinetic_energy_is_not_within_the_noise(tmp_path: Path) -> None:
+    """Five members per setting with the reference's S(t): S cannot tell them apart, so only
+    the bed's kinetic energy decides. Reference KE = 1e-6 J + 1e-8 J (-2..2): SE 7.07e-9 J.
+    A shift of 10 combined SE is resolved at 95 % (not within the noise), 0.3 SE is not."""
+    base = 0.3 + 0.2 * np.exp(-REVS / 0.15)
+    ke_offsets = 1e-8 * np.arange(-2, 3)
+    se_comb = math.sqrt(2.0) * 1e-8 * math.sqrt(2.5) / math.sqrt(5.0)
+    shifts = {"f0.1_k1": 0.0, "f0.2_k1": 10.0 * se_comb, "f0.3_k1": 0.3 * se_comb}
+    for setting, dke in shifts.items():
+        for j, (a, k) in enumerate(zip(SIGMA * np.arange(-2, 3) / 2, ke_offsets)):
+            _write_member(tmp_path, f"dry_{setting}_s{j + 1}", base + a, 100.0, 200, 1e-6 + k + dke)
+    study = replace(_study(), seed_pairs=tuple((10007 + 2 * i, 10009 + 2 * i) for i in range(5)))
+    rows = {s.setting.name: s.row for s in report.summarize(study, tmp_path, "dry")}
+    assert rows["f0.2_k1"]["z_rms"] == pytest.approx(0.0, abs=1e-9)
+    assert rows["f0.2_k1"]["ke_welch"] == "resolved: KE > KE_ref"
+    assert rows["f0.2_k1"]["within_noise"] == "no"
+    assert rows["f0.3_k1"]["within_noise"] == "yes"

@@ -55,7 +55,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 import contextlib
 
-from benchkit import callgrind, fulldrum, fullmpi, fullpost, report, scaling, states  # noqa: E402
+from benchkit import callgrind, fulldrum, fullmpi, fullpost, report, scaling, states, tts  # noqa: E402
 from benchkit.liggghts import REPO, SCENES, liggghts_binary  # noqa: E402
 from benchkit.measure import Variant, as_dict, interleave, ratio  # noqa: E402
 
@@ -504,7 +504,7 @@ def group_scaling(cfg: Config, cache: Path, work: Path, rows: list, raw: dict) -
     full = raw.get("full") or {}
     s1 = full.get("lsd_dry_np1") if isinstance(full, dict) else None
     t1 = s1["loop_min"] / s1["steps"] if s1 and s1.get("loop_min") else None
-    _paper_scaling(state, t1, _case_dt(), rows, raw)
+    _paper_scaling(state, t1, tts.case_dt(), rows, raw)
 
 
 # grids for the paper estimate: slabs along x, and x-z grids (never cut along the axis y)
@@ -569,24 +569,6 @@ def _paper_scaling(state: Path, t1: float | None, dt_case: float, rows: list, ra
                     + (f"360 s at cases' dt: {hours:.1f} h" if hours else "no 1-rank time"),
                 )
             )
-
-
-def _case_dt(
-    kn: float = 1000.0,
-    e: float = 0.95,
-    d: float = 0.002,
-    rho: float = 2500.0,
-    steps_per_tc: float = 16.0,
-) -> float:
-    """The cases' time step (cases/drum_common.in): small-small contact time / 16."""
-    import math
-
-    m = rho * math.pi / 6.0 * d**3
-    mstar = 0.5 * m
-    lne = math.log(e)
-    zeta = -lne / math.sqrt(math.pi**2 + lne**2)
-    w0 = math.sqrt(kn / mstar)
-    return math.pi / math.sqrt(w0**2 - (zeta * w0) ** 2) / steps_per_tc
 
 
 def machine() -> dict[str, object]:

@@ -29,6 +29,7 @@ from typing import Callable, Iterable, Mapping, Optional
 
 REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO / "benchmarks"))
+from benchkit import tts  # noqa: E402
 from benchkit.report import _fmt  # noqa: E402  (one number format for table.txt and the docs)
 
 RESULTS = REPO / "benchmarks" / "results" / "results.json"
@@ -151,6 +152,14 @@ def ensemble_markdown(study: str, case: str) -> str:
     return path.read_text().strip() if path.exists() else "(no finished member yet)"
 
 
+def tts_markdown() -> str:
+    """Time to solution of a full case per setting (benchkit/tts.py), from results.json and the
+    dtkn60 ensemble study's verdicts."""
+    data = json.loads(RESULTS.read_text())
+    body = tts.markdown(data["rows"], REPO / "benchmarks" / "results" / "ensemble" / "dtkn60")
+    return body + "\n\n" + caption(data, ["fullmpi", "scaling"])
+
+
 def _nonzero(rows: list[Row]) -> list[Row]:
     """Rows of the quantities that are non-zero in at least one scene."""
     keep = {str(r["quantity"]) for r in rows if r["value"]}
@@ -193,6 +202,7 @@ TABLES: dict[str, Callable[[], str]] = {
     ),
     "bench-fullpost": bench_table("fullpost", listing),
     "fullpost-disk": bench_table("fullpost", lambda rs: listing(rs, "disk|frame, gzip")),
+    "bench-tts": tts_markdown,
     "bench-duration": lambda: duration(json.loads(RESULTS.read_text())),
     "ladder-dry": lambda: ladder_markdown(FIGURES / "accuracy_ladder.csv"),
     "ladder-wet": lambda: ladder_markdown(FIGURES / "accuracy_ladder_wet.csv"),

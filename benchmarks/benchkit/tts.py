@@ -1,0 +1,124 @@
+"""Time to solution of one full-scene case (6 revolutions = 360 s at 1 rpm) from the committed
+measurements: the quiet 1-rank time per rotating step of the full drum (`fullmpi` group), the
+measured 1 -> 2 rank speedup (`fullmpi`), the work model's efficiency on 16 and 64 ranks
+(`scaling` group: mixed bed inclined 30 deg, `fix balance/slab`, slabs along x) and the number
+of steps of a setting,
+
+    steps = 360 s / dt,   dt = t_c(k_n) / steps_per_tc,   t_c = pi / omega_d,
+    hours(P) = steps x t_step(1 rank) / (P E(P)) / 3600.
+
+The time per step is the one measured at the cases' default setting; a larger dt moves the beads
+further per step, so the neighbour list is rebuilt more often (3 % of the step at the default),
+and the rows of larger steps are lower bounds by that much. A setting's accuracy is what the
+ensemble study (benchmarks/ensemble.py) says of it: its verdict is printed in the row.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+from typing import Mapping, Sequence
+
+ROTATION_S = 360.0  # 6 revolutions at 1 rpm (the paper)
+KN_FULL = 1000.0  # [N/m] cases' k_n of the 0.5 m drum (kn_seed, cases/drum_common.in)
+STEPS_PER_TC = 16.0  # cases' default dt = t_c / 16 (cases/drum_common.in)
+# (dt / t_crit, k_n factor) of the rows besides the cases' default; None = t_c / 16
+SETTINGS: tuple[tuple[float | None, float], ...] = ((None, 1.0), (0.3, 0.25), (0.2, 0.5))
+
+
+def case_dt(
+    kn: float = KN_FULL,
+    e: float = 0.95,
+    d: float = 0.002,
+    rho: float = 2500.0,
+    steps_per_tc: float = STEPS_PER_TC,
+) -> float:
+    """The cases' time step (cases/drum_common.in): small-small contact time / steps_per_tc,
+    t_c = pi / (omega0 sqrt(1 - zeta^2)), m* = m_small / 2."""
+    mstar = 0.5 * rho * math.pi / 6.0 * d**3
+    lne = math.log(e)
+    zeta = -lne / math.sqrt(math.pi**2 + lne**2)
+    w0 = math.sqrt(kn / mstar)
+    return math.pi / (w0 * math.sqrt(1.0 - zeta**2)) / steps_per_tc
+
+
+def _value(rows: Sequence[Mapping], group: str, quantity: str, scene: str = "") -> float | None:
+    for r in rows:
+        if r["group"] == group and r["quantity"] == quantity and scene in str(r["scene"]):
+            return None if r["value"] is None else float(r["value"])
+    return None
+
+
+def _efficiency(rows: Sequence[Mapping], ranks: int) -> float | None:
+    return _value(
+        rows, "scaling", f"{ranks} ranks grid {ranks} 1 1", "mixed bed, inclined 30 deg, fix bal"
+    )
+
+
+def _verdict(ensemble: Path, fraction: float, kn_factor: float) -> str:
+    """The ensemble study's verdict on a setting per case, e.g. 'dry: no (KE), wet: pending'."""
+    out = []
+    for case in ("dry", "wet"):
+        path = ensemble / f"{case}_settings.json"
+        rows = json.loads(path.read_text()) if path.exists() else []
+        row = next(
+            (
+                r
+                for r in rows
+                if math.isclose(r["dt_over_tcrit"], fraction)
+                and math.isclose(r["kn_factor"], kn_factor)
+            ),
+            None,
+        )
+        if row is None:
+            out.append(f"{case}: not run yet")
+        else:
+            out.append(f"{case}: {row['within_noise']} ({row['members']} members)")
+    return "within the noise: " + ", ".join(out)
+
+
+def _hours(t_step: float | None, steps: float, ranks: int, speed: float | None) -> str:
+    """Hours on `ranks` cores at `speed` = ranks x E (or the measured speedup)."""
+    if t_step is None or speed is None:
+        return "n/a"
+    h = steps * t_step / speed / 3600.0
+    return f"{h:.2g} h" if h < 10 else f"{h:.0f} h"
+
+
+def markdown(rows: Sequence[Mapping], ensemble: Path) -> str:
+    """The table: one line per setting, hours on 1, 2, 16 and 64 cores, dry / wet."""
+    t1 = {c: _value(rows, "fullmpi", f"lsd_{c}_np1 time per step") for c in ("dry", "wet")}
+    s2 = {c: _value(rows, "fullmpi", f"lsd {c} speedup 1 -> 2 ranks") for c in ("dry", "wet")}
+    e = {p: _efficiency(rows, p) for p in (16, 64)}
+    head = (
+        "| setting | steps per case | 1 core dry / wet | 2 cores (measured) dry / wet "
+        f"| 16 cores (E = {_fmt_e(e[16])}) dry / wet | 64 cores (E = {_fmt_e(e[64])}) dry / wet |"
+    )
+    lines = [head, "|---|---|---|---|---|---|"]
+    for fraction, kn_factor in SETTINGS:
+        kn = KN_FULL * kn_factor
+        spt = STEPS_PER_TC if fraction is None else _steps_per_tc(fraction)
+        steps = ROTATION_S / case_dt(kn=kn, steps_per_tc=spt)
+        if fraction is None:
+            name = "t_c/16, k_n = 1000 N/m (cases' default)"
+        else:
+            name = (
+                f"{fraction:g} t_crit, k_n = {kn:g} N/m ({_verdict(ensemble, fraction, kn_factor)})"
+            )
+        cells = [name, f"{steps:.3g}"]
+        for ranks, speed in ((1, dict.fromkeys(t1, 1.0)), (2, s2), (16, None), (64, None)):
+            sp = speed or dict.fromkeys(t1, ranks * e[ranks] if e[ranks] else None)
+            cells.append(" / ".join(_hours(t1[c], steps, ranks, sp[c]) for c in ("dry", "wet")))
+        lines.append("| " + " | ".join(cells) + " |")
+    return "\n".join(lines)
+
+
+def _fmt_e(v: float | None) -> str:
+    return "n/a" if v is None else f"{v:.2f}"
+
+
+def _steps_per_tc(fraction: float) -> float:
+    from ensemblekit.timestep import steps_per_contact_time
+
+    return steps_per_contact_time(fraction, 0.95)

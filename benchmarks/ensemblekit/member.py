@@ -95,10 +95,12 @@ def summary(res: dict) -> str:
 def command(member: Member, study: Study, frozen: Frozen, rundir: Path, nice: int) -> list[str]:
     s = member.setting
     cmd = [] if nice == 0 else ["nice", "-n", str(nice)]
+    # -echo log: the commands go to the run's log.liggghts (not the screen), where drumpost reads
+    # the pair dump's column layout (compute pair/gran/local keywords) from
     cmd += [
         str(frozen.binary),
         "-echo",
-        "none",
+        "log",
         "-log",
         "none",
         "-in",

@@ -158,6 +158,9 @@ outputs() {
     { for (i = 1; i <= NF; i++) {
         if (!num($i)) { isbad = 1; bad = $i; exit }
         k = int($i * rpm / 60.0 / every + 0.5); s = sprintf("%.0f", k * n_out)  # %.0f: mawk
+        # the end of the rotation is not a whole number of output intervals: a time whose
+        # nearest output lies just past the end (e.g. 360 s of 360 s) takes the last output
+        if (s + 0 > n_rot + 0 && s - n_out / 2 <= n_rot + 0) s = sprintf("%.0f", int(n_rot / n_out) * n_out)
         if (s + 0 <= n_rot + 0 && !(s in seen)) { seen[s] = 1; list = list " " s }  # prints %d <= 2^31
       } }
     END { if (isbad) print "bad " bad; else print list }')

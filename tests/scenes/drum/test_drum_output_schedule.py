@@ -114,3 +114,20 @@ def test_schedule_of_another_drum_is_the_same_revolutions(tmp_path: Path) -> Non
     )
     steps = re.search(r'pair_steps string "([\d ]+)"', out.read_text()).group(1).split()
     assert [int(s) for s in steps] == [k * n_out for k in (60, 130, 170, 180)]
+
+
+def test_the_end_of_the_run_takes_the_last_output_when_the_next_one_lies_past_it(
+    tmp_path: Path,
+) -> None:
+    # n_rot a few steps short of 180 outputs (the full drum: 180 x 140,753 > 25,335,330): 360 s
+    # is the end of the run, its nearest output lies past it, so it takes output 179; 400 s is
+    # after the end and is dropped
+    n_out = 1000
+    n_rot = 180 * n_out - 7
+    out = tmp_path / "schedule.in"
+    cmd = ["sh", str(do.CASES / "drum_run.sh"), "outputs", str(out), "runs/x", "dump.gz"]
+    subprocess.run(
+        [*cmd, "0,120,360,400", repr(1.0 / 30.0), "1", str(n_out), str(n_rot)], check=True
+    )
+    steps = re.search(r'pair_steps string "([\d ]+)"', out.read_text()).group(1).split()
+    assert [int(s) for s in steps] == [0, 60 * n_out, 179 * n_out]

@@ -16,6 +16,7 @@ SE, errors against the reference setting) are rewritten, with a table and a figu
         > runs/ensemble/dtkn60.nohup 2>&1 &    # start or resume (same command)
     ensemble.py status dtkn60                  # members finished, CPU times
     ensemble.py report dtkn60 --markdown       # aggregates, figure, table
+    ensemble.py findings dtkn60                # the paper's findings, dry vs wet ensembles
 """
 
 from __future__ import annotations
@@ -173,6 +174,27 @@ def cmd_report(a) -> int:
     return 0
 
 
+def cmd_findings(a) -> int:
+    """The paper's findings (drumpost report) on the dry and wet ensembles of one setting."""
+    from ensemblekit import findings
+    from ensemblekit.config import Setting
+
+    study = load_study(a.study, a.config)
+    paths = _paths(a, study)
+    setting = study.reference if a.setting is None else Setting(*a.setting)
+    if setting not in study.settings:
+        raise StudyError(
+            f"--setting {setting.fraction:g} {setting.kn_factor:g} is not a setting of "
+            f"{study.name} (settings: {', '.join(s.name for s in study.settings)})"
+        )
+    try:
+        dest = findings.run(study, setting, paths.results, paths.runs)
+    except ValueError as e:
+        raise StudyError(str(e)) from None
+    print(f"findings of {study.name} {setting.name}: {dest}")
+    return 0
+
+
 def cmd_freeze(a) -> int:
     """Frozen case tree <root>/study-<sha> (git worktree, detached) and
     <root>/bin/liggghts-<sha>."""
@@ -267,6 +289,17 @@ def parser() -> argparse.ArgumentParser:
                 default=60.0,
                 help="seconds between progress lines of a member",
             )
+    p = sub.add_parser("findings", help=cmd_findings.__doc__)
+    p.add_argument("study", help="study name in the config")
+    p.add_argument(
+        "--setting",
+        type=float,
+        nargs=2,
+        metavar=("DT_OVER_TCRIT", "KN_FACTOR"),
+        default=None,
+        help="the setting (default: the study's reference)",
+    )
+    p.set_defaults(func=cmd_findings)
     p = sub.add_parser("freeze", help=cmd_freeze.__doc__)
     p.add_argument("sha", help="commit of the case files (main's commit the binary was built from)")
     p.add_argument(

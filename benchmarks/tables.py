@@ -152,6 +152,35 @@ def ensemble_markdown(study: str, case: str) -> str:
     return path.read_text().strip() if path.exists() else "(no finished member yet)"
 
 
+def findings_markdown(study: str, setting: str) -> str:
+    """The paper's checks on the dry and wet ensembles of one setting (ensemble.py findings):
+    one line per check with its verdict at 95 %, then the pattern class of every member."""
+    folder = REPO / "benchmarks" / "results" / "ensemble" / study / f"findings_{setting}"
+    if not (folder / "checks.csv").exists():
+        return f"(no findings of {study} {setting} yet: benchmarks/ensemble.py findings {study})"
+    with open(folder / "checks.csv", newline="") as fh:
+        checks = list(csv.DictReader(fh))
+    out = ["| finding (paper) | ensemble | verdict (95 %) | measured |", "|---|---|---|---|"]
+    for c in checks:
+        value = c["value"].replace("|", "/")
+        out.append(f"| {c['check']}: {c['criterion']} | {c['run']} | **{c['result']}** | {value} |")
+    with open(folder / "members.csv", newline="") as fh:
+        members = list(csv.DictReader(fh))
+    for group in dict.fromkeys(m["group"] for m in members):
+        kinds = [m["pattern"] for m in members if m["group"] == group]
+        counts = ", ".join(f"{k} {kinds.count(k)}/{len(kinds)}" for k in dict.fromkeys(kinds))
+        out.append(f"| final pattern class | {group} | - | {counts} |")
+    n = {
+        g: sum(m["group"] == g for m in members) for g in dict.fromkeys(m["group"] for m in members)
+    }
+    size = ", ".join(f"{k} {v} members" for k, v in n.items())
+    rel = folder.relative_to(REPO)
+    return "\n".join(out) + (
+        f"\n\n*{size}; `benchmarks/ensemble.py findings {study}` "
+        f"(the drumpost command: [{rel}/command.txt](../{rel}/command.txt)).*"
+    )
+
+
 def tts_markdown() -> str:
     """Time to solution of a full case per setting (benchkit/tts.py), from results.json and the
     dtkn60 ensemble study's verdicts."""
@@ -208,6 +237,7 @@ TABLES: dict[str, Callable[[], str]] = {
     "ladder-wet": lambda: ladder_markdown(FIGURES / "accuracy_ladder_wet.csv"),
     "ensemble-dtkn60-dry": lambda: ensemble_markdown("dtkn60", "dry"),
     "ensemble-dtkn60-wet": lambda: ensemble_markdown("dtkn60", "wet"),
+    "findings-dtkn60-f0.1_k1": lambda: findings_markdown("dtkn60", "f0.1_k1"),
 }
 
 

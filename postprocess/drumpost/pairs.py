@@ -10,7 +10,9 @@ given in (LIGGGHTS 3.8.0 ``compute_pair_gran_local.cpp``, ``add_pair``)::
 ``pos vel id force torque history contactArea``. A ``dump local`` header only says ``c_ID[k]``, so
 the meaning of column k comes from the keyword list, which drumpost takes from (in order):
 ``--pair-layout`` on the command line, the ``compute ... pair/gran/local ...`` line echoed in the
-run's log, or the default :data:`DEFAULT_LAYOUT` (the cases' choice, see docs/postprocessing.md).
+run's log, the cases' ``drum: pair dump layout: compute ID keywords ...`` print line in the log
+(runs without echoed commands), or the default :data:`DEFAULT_LAYOUT` (the cases' dry choice,
+see docs/postprocessing.md).
 The number of history values is what is left over.
 
 Names given to the values (used everywhere in drumpost)::

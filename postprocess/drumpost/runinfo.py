@@ -41,6 +41,8 @@ _PERIOD_RE = re.compile(r"^\s*fix\s+\S+\s+\S+\s+move/mesh\b.*\brotate\b.*\bperio
 _DRUM_RE = re.compile(r"^drum: D = " + _NUM + r" m\b")
 _PAIRSTYLE_RE = re.compile(r"^\s*pair_style\s+gran\s+(.*)$")
 _PGL_RE = re.compile(r"^\s*compute\s+(\S+)\s+\S+\s+pair/gran/local\b(.*)$")
+# the cases print the layout too (cases/include/system.in), for logs without echoed commands
+_PGL_PRINT_RE = re.compile(r"^drum: pair dump layout: compute (\S+) keywords(.*)$")
 _DUMP_RE = re.compile(r"^\s*dump\s+(\S+)\s+\S+\s+\S+\s+(\d+)\s+(\S+)")
 _RESUMED_RE = re.compile(r"^drum: resumed at step (\d+)(?: of (\d+))?")
 _NEWRUN_RE = re.compile(r"^drum: new run in .*?(\d+) rotation steps")
@@ -137,7 +139,8 @@ def _merge_blocks(blocks: List[tuple]) -> Dict[str, np.ndarray]:
 
 
 def _drum_line(info: LogInfo, line: str) -> None:
-    """The cases' ``drum: ...`` print lines: diameter, resumed segments, rotation length."""
+    """The cases' ``drum: ...`` print lines: diameter, resumed segments, rotation length, pair
+    dump layout."""
     m = _DRUM_RE.match(line)
     if m:
         info.drum_diameter = float(m.group(1))
@@ -149,6 +152,9 @@ def _drum_line(info: LogInfo, line: str) -> None:
     m = _NEWRUN_RE.match(line)
     if m:
         info.n_rot = int(m.group(1))
+    m = _PGL_PRINT_RE.match(line)
+    if m:
+        info.pair_computes.setdefault(m.group(1), m.group(2).split())
 
 
 def parse_log(path: Optional[PathLike]) -> LogInfo:

@@ -148,7 +148,7 @@ def test_missing_columns_name_file_and_header_line(tmp_path: Path):
 
 # --------------------------------------------------------------------------- pair dumps
 def pair_dump_text(step: int, rows) -> str:
-    cols = " ".join(f"c_pgl[{k}]" for k in range(1, 20))
+    cols = " ".join(f"c_pgl[{k}]" for k in range(1, len(rows[0]) + 1))
     head = (
         f"ITEM: TIMESTEP\n{step}\nITEM: NUMBER OF ENTRIES\n{len(rows)}\n"
         "ITEM: BOX BOUNDS ff ff ff\n-0.3 0.3\n-0.0075 0.0075\n-0.3 0.3\n"
@@ -182,6 +182,22 @@ def test_pair_dump_columns_follow_compute_order(tmp_path: Path):
         iter_pair_frames([p], PairLayout.parse("delta force_tangential force_normal force id pos"))
     )
     assert g.values["delta"][0] == 19 and g.values["x1"][0] == 1
+
+
+def test_pair_layout_from_the_cases_print_line_when_commands_are_not_echoed(tmp_path: Path):
+    # a log written with -echo none has no compute line; the cases print the keywords
+    # (cases/include/system.in): a wet layout of 26 values (6 + 3 + 3 + 3 + 3 + 8 history)
+    log = tmp_path / "log.liggghts"
+    log.write_text(
+        "drum: pair dump layout: compute pgl keywords "
+        "pos id force force_normal force_tangential history\n"
+    )
+    rows = [list(range(1, 27))]
+    p = tmp_path / "pairs_0.dump"
+    p.write_text(pair_dump_text(0, rows))
+    f = next(iter_pair_frames([p], None, parse_log(log).pair_computes))
+    assert [f.values[f"hist{k}"][0] for k in range(1, 9)] == list(range(19, 27))
+    assert f.values["ftx"][0] == 16
 
 
 def test_pair_layout_from_log_and_history(tmp_path: Path):

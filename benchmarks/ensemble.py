@@ -31,8 +31,15 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-from ensemblekit import plots, report  # noqa: E402
-from ensemblekit.config import DEFAULT_CONFIG, REPO, ConfigError, Study, load_study  # noqa: E402
+from ensemblekit import findings, plots, report  # noqa: E402
+from ensemblekit.config import (  # noqa: E402
+    DEFAULT_CONFIG,
+    REPO,
+    ConfigError,
+    Setting,
+    Study,
+    load_study,
+)
 from ensemblekit.member import command, read_result, sha256, summary  # noqa: E402
 from ensemblekit.runner import (  # noqa: E402
     Log,
@@ -176,9 +183,6 @@ def cmd_report(a) -> int:
 
 def cmd_findings(a) -> int:
     """The paper's findings (drumpost report) on the dry and wet ensembles of one setting."""
-    from ensemblekit import findings
-    from ensemblekit.config import Setting
-
     study = load_study(a.study, a.config)
     paths = _paths(a, study)
     setting = study.reference if a.setting is None else Setting(*a.setting)

@@ -20,6 +20,8 @@ import math
 from pathlib import Path
 from typing import Mapping, Sequence
 
+from ensemblekit.timestep import damping_ratio, steps_per_contact_time
+
 ROTATION_S = 360.0  # 6 revolutions at 1 rpm (the paper)
 KN_FULL = 1000.0  # [N/m] cases' k_n of the 0.5 m drum (kn_seed, cases/drum_common.in)
 STEPS_PER_TC = 16.0  # cases' default dt = t_c / 16 (cases/drum_common.in)
@@ -37,8 +39,7 @@ def case_dt(
     """The cases' time step (cases/drum_common.in): small-small contact time / steps_per_tc,
     t_c = pi / (omega0 sqrt(1 - zeta^2)), m* = m_small / 2."""
     mstar = 0.5 * rho * math.pi / 6.0 * d**3
-    lne = math.log(e)
-    zeta = -lne / math.sqrt(math.pi**2 + lne**2)
+    zeta = damping_ratio(e)
     w0 = math.sqrt(kn / mstar)
     return math.pi / (w0 * math.sqrt(1.0 - zeta**2)) / steps_per_tc
 
@@ -119,6 +120,4 @@ def _fmt_e(v: float | None) -> str:
 
 
 def _steps_per_tc(fraction: float) -> float:
-    from ensemblekit.timestep import steps_per_contact_time
-
     return steps_per_contact_time(fraction, 0.95)

@@ -5,7 +5,8 @@ seed.
 Studies are defined in benchmarks/ensemble_studies.toml. Each member is one run of
 cases/drum_{dry,wet}.in from a FROZEN copy of the case files and the binary (so that changes on
 main do not alter a running study), one at a time; a finished member (its result files present
-and complete) is never rerun, a killed one restarts cleanly. Per member a small result goes to
+and complete) is never rerun, an interrupted one resumes from its newest checkpoint (or starts
+again cleanly when it has none). Per member a small result goes to
 benchmarks/results/ensemble/<study>/<member>/ (S.csv, thermo.csv, member.json), the run folder
 to runs/ensemble/<study>/<member>/ (dumps; not committed), progress lines to
 runs/ensemble/<study>/ensemble.log. After every member the per-setting aggregates (mean S(t) ±
@@ -123,7 +124,7 @@ def cmd_run(a) -> int:
     def stop(signum, frame):
         raise StudyError(
             f"runner stopped by signal {signum} (the running member ends with it and "
-            "starts again on resume: rerun the same command)"
+            "continues from its newest checkpoint on resume: rerun the same command)"
         )
 
     signal.signal(signal.SIGTERM, stop)

@@ -5,7 +5,8 @@ rotation phase's thermo: KE, rotational KE, contacts, bridges) and member.json (
 dt, steps, CPU time, overlaps, the frozen commit and the binary's sha256, the sha256 of the two
 CSVs). member.json is written last, atomically: a member is finished iff it parses, says
 "complete" or "failed" and the CSVs still have the recorded hashes. A run folder without a
-finished result belongs to a killed attempt and is removed before the member runs again.
+finished result belongs to an interrupted attempt: the member resumes it from its newest complete
+checkpoint, or removes it and runs again when there is none (attempts.py).
 """
 
 from __future__ import annotations
@@ -32,6 +33,7 @@ import numpy as np
 from drumpost.dumpio import iter_text_frames
 from drumpost.runinfo import parse_log
 
+from .attempts import process_cpu_s
 from .config import Member, Study
 
 D_SMALL = 0.002  # cases/drum_common.in d_small [m]: overlaps are given per d_small
@@ -44,6 +46,7 @@ _KN = re.compile(r"^drum: kn = (\S+) N/m, dt = (\S+) s, small-small contact time
 _COUNTS = re.compile(r"^drum: D = (\S+) m, L = \S+ m, N_small = (\d+), N_large = (\d+)")
 _PHI = re.compile(r"^drum: reached packing fraction (\S+)")
 _FILL = re.compile(r"^drum: reached fill fraction (\S+)")
+_RESUMED = re.compile(r"^drum: resumed at step (\d+) of \d+", re.M)
 
 
 @dataclass(frozen=True)
@@ -147,10 +150,14 @@ def _die_with_parent() -> None:
 
 
 def run_liggghts(
-    cmd: list[str], cwd: Path, screen: Path, tick: Callable[[float], None], every_s: float = 60.0
+    cmd: list[str],
+    cwd: Path,
+    screen: Path,
+    tick: Callable[[float, float], None],
+    every_s: float = 60.0,
 ) -> tuple[int, float, float]:
-    """Run cmd (stdout+stderr into `screen`), calling tick(elapsed) every `every_s`;
-    returns (exit status, wall s, CPU s of the process: user + sys from wait4)."""
+    """Run cmd (stdout+stderr into `screen`), calling tick(wall s, CPU s so far) every
+    `every_s`; returns (exit status, wall s, CPU s of the process: user + sys from wait4)."""
     t0 = time.monotonic()
     with open(screen, "w") as out:
         proc = subprocess.Popen(
@@ -163,7 +170,7 @@ def run_liggghts(
             if pid == proc.pid:
                 break
             if time.monotonic() >= next_tick:
-                tick(time.monotonic() - t0)
+                tick(time.monotonic() - t0, process_cpu_s(proc.pid))
                 next_tick += every_s
             time.sleep(1.0)
     except BaseException:
@@ -220,12 +227,18 @@ def parse_run_log(text: str) -> dict:
     loops = _LOOP.findall(text)
     out["loop_wall_s"] = sum(float(t) for t, _, _ in loops)
     # the rotation runs in chunks (outputs, checkpoints), each chunk after its "drum: outputs"
-    # line (cases/include/rotate.in): sum the loops from the first one on
+    # line (cases/include/rotate.in): sum the loops from the first one on. A resumed run
+    # appends to the log from its checkpoint's step on: the steps are that step plus the loops
+    # after the last resume; the wall time counts every loop that ended (redone ones too).
     head, sep, rotation = text.partition("\ndrum: outputs every")
     rot = _LOOP.findall(rotation) if sep else []
     if rot:
+        resumes = list(_RESUMED.finditer(rotation))
+        last = rotation[resumes[-1].end() :] if resumes else rotation
         out["rotation_wall_s"] = sum(float(t) for t, _, _ in rot)
-        out["rotation_steps"] = sum(int(n) for _, n, _ in rot)
+        out["rotation_steps"] = (int(resumes[-1].group(1)) if resumes else 0) + sum(
+            int(n) for _, n, _ in _LOOP.findall(last)
+        )
         out["atoms"] = int(rot[-1][2])
     return out
 

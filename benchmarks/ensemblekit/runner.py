@@ -13,6 +13,7 @@ from datetime import datetime, timezone
 from pathlib import Path
 from typing import Callable
 
+from . import attempts
 from .config import Member, Study
 from .member import (
     RESULT_FILES,
@@ -216,30 +217,38 @@ def run_member(
         res = _collect(
             m, study, frozen, rundir, resdir, ran["wall_s"], ran["cpu_s"], ran["command"]
         )
+        res["attempts"] = ran.get("attempts", 1)
         write_json_atomic(resdir / "member.json", res)
         return res
-    if rundir.exists():
-        log(f"{m.name}: removing the run folder of an unfinished attempt ({rundir})")
-        shutil.rmtree(rundir)
-
+    prior, step = _prepare_rundir(m, rundir, log)
+    if step is not None:
+        cmd = [*cmd, "-var", "resume", "1"]
     screen = paths.runs / f"{m.name}.screen.txt"
 
-    def tick(elapsed: float) -> None:
+    start: list[tuple[float, float]] = [] if step is not None else [(0.0, 0.0)]
+
+    def tick(elapsed: float, cpu_now: float) -> None:
+        if rundir.exists():
+            attempts.record(rundir, prior, elapsed, cpu_now)
         rev = rotation_progress(rundir, screen)
         if rev is None:
             log(f"{m.name}: filling/settling, {elapsed / 60:.1f} min")
             return
-        left = (
-            ""
-            if rev <= 0
-            else f", member ETA {elapsed * (study.revolutions / rev - 1.0) / 60:.0f} min"
-        )
+        if not start:  # a resumed attempt: its rate from the first dump it is seen at
+            start.append((elapsed, rev))
+        t0, rev0 = start[0]
+        rate = (rev - rev0) / (elapsed - t0) if rev > rev0 else 0.0  # revolutions per s
+        left = "" if rate <= 0 else f", member ETA {(study.revolutions - rev) / rate / 60:.0f} min"
         log(
             f"{m.name}: rotation {rev:.3f}/{study.revolutions:g} rev (last dump), "
             f"{elapsed / 60:.1f} min{left}"
         )
 
     rc, wall, cpu = run_liggghts(cmd, paths.runs, screen, tick, tick_s)
+    if rundir.exists():
+        attempts.record(rundir, prior, wall, cpu)
+    wall += sum(a["wall_s"] for a in prior)
+    cpu += sum(a["cpu_s"] for a in prior)
     if rc < 0:
         raise StudyError(
             f"{m.name}: LIGGGHTS killed by signal {-rc}; the runner stops (rerun to resume)"
@@ -263,11 +272,37 @@ def run_member(
     shutil.move(str(screen), rundir / "screen.txt")
     write_json_atomic(
         rundir / "run.json",
-        {"wall_s": wall, "cpu_s": cpu, "command": cmd, "binary_sha256": frozen.binary_sha256},
+        {
+            "wall_s": wall,
+            "cpu_s": cpu,
+            "attempts": len(prior) + 1,
+            "command": cmd,
+            "binary_sha256": frozen.binary_sha256,
+        },
     )
     res = _collect(m, study, frozen, rundir, resdir, wall, cpu, cmd)
+    res["attempts"] = len(prior) + 1
     write_json_atomic(resdir / "member.json", res)
     return res
+
+
+def _prepare_rundir(m: Member, rundir: Path, log: Log) -> tuple[list[dict], int | None]:
+    """An interrupted attempt's run folder: kept when it holds a complete checkpoint (returns
+    the earlier attempts and the checkpoint's step), else removed (returns [], None)."""
+    if not rundir.exists():
+        return [], None
+    step = attempts.resume_step(rundir)
+    if step is None:
+        log(f"{m.name}: removing the run folder of an unfinished attempt ({rundir})")
+        shutil.rmtree(rundir)
+        return [], None
+    prior = attempts.earlier(rundir)
+    log(
+        f"{m.name}: resuming the unfinished attempt from its checkpoint at step {step} "
+        f"({rundir}; {len(prior)} earlier attempt(s), "
+        f"{sum(a['cpu_s'] for a in prior) / 60:.1f} CPU min)"
+    )
+    return prior, step
 
 
 def _finished_run(rundir: Path, frozen: Frozen) -> dict | None:

@@ -1,7 +1,7 @@
 """Smoke test of benchmarks/ensemble.py: a 2-member study of the `test` preset drum
 (0.002 revolution) runs, writes complete member results with the requested time step, does
-not rerun finished members, and a member whose runner is stopped ends with it and restarts
-cleanly on resume.
+not rerun finished members, a member whose runner is stopped before its first checkpoint ends
+with it and restarts cleanly, and an interrupted member with a checkpoint resumes from it.
 
 The time step is checked against the closed form written here from docs/stability.md
 (t_crit = 2/omega0 (sqrt(1+zeta^2) - zeta) of the small-small normal spring-dashpot, e = 0.95,
@@ -163,3 +163,31 @@ def test_a_stopped_runner_takes_its_member_along_and_the_member_restarts_cleanly
     assert keep.stat().st_mtime_ns == before
     assert _member(study, "dry_f0.3_k1_s1")["status"] == "complete"
     assert "0 to run" in _run(study).stdout
+
+
+def test_an_interrupted_member_resumes_from_its_checkpoint_and_ends_as_if_uninterrupted(
+    study: Path,
+) -> None:
+    """Cut a finished member back to an interrupted attempt with only its step-0 checkpoint
+    (the settled bed): the runner resumes it instead of starting again, its S(t) equals the
+    uninterrupted run's (the cases' resume is bit-identical, docs/drum-cases.md), its steps are
+    counted once and its CPU time is the sum of both attempts."""
+    name = "dry_f0.2_k1_s1"
+    first = _member(study, name)
+    s_uninterrupted = (study / "results" / "smoke" / name / "S.csv").read_text()
+    rundir = study / "runs" / "smoke" / name
+    ckpt = rundir / "checkpoints.txt"
+    lines = ckpt.read_text().splitlines()
+    assert lines[0].startswith("checkpoint step 0 ") and lines[-1].startswith("finished")
+    ckpt.write_text(lines[0] + "\n")
+    (rundir / "run.json").unlink()
+    shutil.rmtree(study / "results" / "smoke" / name)
+    out = _run(study).stdout
+    assert f"{name}: resuming the unfinished attempt from its checkpoint at step 0" in out
+    assert "removing the run folder" not in out
+    again = _member(study, name)
+    assert again["status"] == "complete" and again["attempts"] == 2
+    assert again["rotation_steps"] == first["rotation_steps"]
+    assert again["cpu_s"] > first["cpu_s"]
+    assert (study / "results" / "smoke" / name / "S.csv").read_text() == s_uninterrupted
+    assert "drum: resumed at step 0 of" in (rundir / "log.liggghts").read_text()

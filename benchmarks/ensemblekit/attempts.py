@@ -1,0 +1,73 @@
+"""A member's LIGGGHTS run across attempts: where an interrupted run can resume, and the wall and
+CPU time every attempt has used.
+
+An attempt that ends without a result (the runner stopped, the machine rebooted) leaves its run
+folder. If the case wrote a complete rotation checkpoint there, the next attempt continues it
+with `-var resume 1` (cases/drum_common.in; a resumed run's dumps equal the uninterrupted run's,
+docs/drum-cases.md "Long runs"); otherwise the folder is removed and the member starts again.
+`attempts.json` in the run folder keeps each attempt's wall and CPU seconds, rewritten at every
+progress tick, so that a member's cost is the sum over its attempts even when an attempt was
+killed without warning (at most one tick of it is then missing).
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import re
+from pathlib import Path
+
+ATTEMPTS = "attempts.json"
+_CKPT = re.compile(r"^checkpoint step (\d+) revolutions \S+ file (\S+) bytes (\d+)\s*$")
+
+
+def resume_step(rundir: Path) -> int | None:
+    """Step of the newest complete checkpoint of an unfinished run in rundir (the case's rule:
+    the newest `checkpoints.txt` line whose file exists with exactly the recorded size), or None
+    when there is none or the run is finished."""
+    try:
+        lines = (rundir / "checkpoints.txt").read_text().splitlines()
+    except OSError:
+        return None
+    if any(ln.startswith("finished") for ln in lines):
+        return None
+    for ln in reversed(lines):
+        m = _CKPT.match(ln)
+        if m and _has_size(rundir / m.group(2), int(m.group(3))):
+            return int(m.group(1))
+    return None
+
+
+def _has_size(path: Path, size: int) -> bool:
+    try:
+        return path.stat().st_size == size
+    except OSError:
+        return False
+
+
+def earlier(rundir: Path) -> list[dict]:
+    """The wall and CPU seconds of the earlier attempts of the run in rundir ([] if none)."""
+    try:
+        rows = json.loads((rundir / ATTEMPTS).read_text())["attempts"]
+    except (OSError, ValueError, KeyError, TypeError):
+        return []
+    return [{"wall_s": float(r["wall_s"]), "cpu_s": float(r["cpu_s"])} for r in rows]
+
+
+def record(rundir: Path, prior: list[dict], wall_s: float, cpu_s: float) -> None:
+    """Rewrite attempts.json: the earlier attempts and the running one (atomically)."""
+    rows = [*prior, {"wall_s": wall_s, "cpu_s": cpu_s}]
+    tmp = rundir / (ATTEMPTS + ".tmp")
+    tmp.write_text(json.dumps({"attempts": rows}, indent=1) + "\n")
+    os.replace(tmp, rundir / ATTEMPTS)
+
+
+def process_cpu_s(pid: int) -> float:
+    """User + system CPU seconds a running process has used so far (/proc/PID/stat); 0 if it is
+    gone."""
+    try:
+        fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
+    except (OSError, IndexError):
+        return 0.0
+    # after the command name: state is field 3, utime 14 and stime 15 (proc(5))
+    return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")

@@ -1,0 +1,66 @@
+"""Where an interrupted ensemble member resumes (benchmarks/ensemblekit/attempts.py): the rule
+is the cases' own (docs/drum-cases.md, "Long runs"): the newest checkpoints.txt line whose file
+exists with exactly the recorded size; a finished run is not resumed."""
+
+from __future__ import annotations
+
+import os
+import sys
+from pathlib import Path
+
+import pytest
+
+REPO = Path(__file__).resolve().parents[2]
+sys.path.insert(0, str(REPO / "benchmarks"))
+
+from ensemblekit import attempts  # noqa: E402
+
+
+def _folder(tmp_path: Path, sizes: dict[str, int], lines: list[str]) -> Path:
+    for name, size in sizes.items():
+        (tmp_path / name).write_bytes(b"x" * size)
+    (tmp_path / "checkpoints.txt").write_text("".join(ln + "\n" for ln in lines))
+    return tmp_path
+
+
+LINES = [
+    "checkpoint step 0 revolutions 0 file settled.restart bytes 100",
+    "checkpoint step 20228 revolutions 0.04 file checkpoint.1.restart bytes 120",
+    "checkpoint step 40456 revolutions 0.08 file checkpoint.0.restart bytes 130",
+]
+
+
+def test_the_newest_complete_checkpoint_is_the_resume_point(tmp_path: Path) -> None:
+    sizes = {"settled.restart": 100, "checkpoint.1.restart": 120, "checkpoint.0.restart": 130}
+    assert attempts.resume_step(_folder(tmp_path, sizes, LINES)) == 40456
+
+
+def test_a_truncated_newest_checkpoint_falls_back_to_the_one_before(tmp_path: Path) -> None:
+    sizes = {"settled.restart": 100, "checkpoint.1.restart": 120, "checkpoint.0.restart": 77}
+    assert attempts.resume_step(_folder(tmp_path, sizes, LINES)) == 20228
+
+
+def test_a_finished_run_or_a_folder_without_checkpoints_is_not_resumed(tmp_path: Path) -> None:
+    assert attempts.resume_step(tmp_path) is None
+    sizes = {"settled.restart": 100, "checkpoint.1.restart": 120, "checkpoint.0.restart": 130}
+    done = [*LINES, "finished step 60684 revolutions 0.12"]
+    assert attempts.resume_step(_folder(tmp_path, sizes, done)) is None
+
+
+def test_the_attempts_file_keeps_each_attempt_and_the_running_one_is_rewritten(
+    tmp_path: Path,
+) -> None:
+    attempts.record(tmp_path, [], 60.0, 55.0)
+    attempts.record(tmp_path, [], 120.0, 110.0)  # the next tick of the same attempt
+    prior = attempts.earlier(tmp_path)
+    assert prior == [{"wall_s": 120.0, "cpu_s": 110.0}]
+    attempts.record(tmp_path, prior, 30.0, 29.0)
+    assert [a["cpu_s"] for a in attempts.earlier(tmp_path)] == [110.0, 29.0]
+
+
+def test_the_cpu_time_of_a_running_process_is_read_from_proc() -> None:
+    t0 = os.times()
+    while os.times().user - t0.user < 0.2:  # burn 0.2 s of user time
+        pass
+    now = os.times()
+    assert attempts.process_cpu_s(os.getpid()) == pytest.approx(now.user + now.system, abs=0.05)

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import tomllib
@@ -16,7 +16,16 @@ KN_SEED = 1000.0  # cases/drum_common.in: kn_seed default [N/m] (k_n = kn_seed D
 RESTITUTION = 0.95  # cases/drum_common.in: restitution default (enters t_c / t_crit)
 
 
-KEYS = {"preset", "D", "revolutions", "cases", "settings", "seeds", "cell", "frozen"}
+KEYS = {"preset", "D", "revolutions", "cases", "settings", "seeds", "cell", "frozen", "vars"}
+# -var names the runner sets itself (member.command): a study's `vars` may not set them
+RUNNER_VARS = {"casedir", "preset", "D", "revolutions", "seed_small", "seed_large"} | {
+    "steps_per_tc",
+    "kn_seed",
+    "dt_check_warn",
+    "rundir",
+    "resume",
+    "overwrite",
+}
 
 
 class ConfigError(ValueError):
@@ -64,6 +73,7 @@ class Study:
     seed_pairs: tuple[tuple[int, int], ...]
     cell: float | None  # None = drumpost's auto rule
     frozen: dict[str, str]
+    vars: dict[str, str] = field(default_factory=dict)  # further -var NAME VALUE of every member
 
     @property
     def reference(self) -> Setting:
@@ -160,4 +170,23 @@ def load_study(name: str, path: Path = DEFAULT_CONFIG) -> Study:
         ),
         cell=None if cell == "auto" else _positive(cell, "cell", where),
         frozen={c: str(frozen.get(c, "")) for c in cases},
+        vars=_vars(t.get("vars", {}), where),
     )
+
+
+def _vars(raw, where: str) -> dict[str, str]:
+    """Further case variables: names the runner does not set, plain numbers or words as values
+    (whether the case defines each name is checked against the frozen case files at run time)."""
+    if not isinstance(raw, dict):
+        raise ConfigError(f"{where}: vars must be a table NAME = value, got {raw!r}")
+    out = {}
+    for name, value in raw.items():
+        if name in RUNNER_VARS:
+            raise ConfigError(
+                f"{where}: vars.{name}: set by the runner (from preset, D, revolutions, "
+                "settings, seeds); allowed are the cases' other variables"
+            )
+        if isinstance(value, bool) or not isinstance(value, (int, float, str)) or not str(value):
+            raise ConfigError(f"{where}: vars.{name} must be a number or a word, got {value!r}")
+        out[name] = repr(value) if isinstance(value, float) else str(value)
+    return out

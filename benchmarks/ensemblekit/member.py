@@ -139,6 +139,8 @@ def command(member: Member, study: Study, frozen: Frozen, rundir: Path, nice: in
         "rundir",
         str(rundir),
     ]
+    for name, value in study.vars.items():
+        cmd += ["-var", name, value]
     return cmd
 
 
@@ -182,14 +184,16 @@ def run_liggghts(
 
 
 _NROT = re.compile(r"^drum: period T = \S+ s \(Froude \S+\), (\S+) revolutions = (\d+) steps", re.M)
-_DUMP_STEP = re.compile(r"particles_(\d+)\.dump$")
+_DUMP_STEP = re.compile(r"particles_(\d+)\.dump(\.gz)?$")
 
 
 def rotation_progress(rundir: Path, screen: Path) -> float | None:
     """Revolutions reached by the rotation phase, from the last particle dump (the thermo log is
     block-buffered); None while filling and settling (no dump yet)."""
     steps = [
-        int(m.group(1)) for p in rundir.glob("particles_*.dump") if (m := _DUMP_STEP.search(p.name))
+        int(m.group(1))
+        for p in rundir.glob("particles_*.dump*")
+        if (m := _DUMP_STEP.search(p.name))
     ]
     try:
         m = _NROT.search(screen.read_text(errors="replace"))
@@ -247,7 +251,7 @@ def overlaps(rundir: Path) -> tuple[float, float]:
     """Mean and max overlap / d_small of the touching pairs of all pair dumps (dry: column 19,
     delta, cases/include/lsd_wet0.in); NaN if the dumps carry no delta column (wet)."""
     total, count, largest = 0.0, 0, 0.0
-    for f in sorted(rundir.glob("pairs_*.dump")):
+    for f in sorted(rundir.glob("pairs_*.dump*")):  # text or gzip (dump_ext)
         for fr in iter_text_frames(f):
             if fr.n == 0:
                 continue

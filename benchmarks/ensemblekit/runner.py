@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 import math
 import os
+import re
 import shutil
 import subprocess
 import time
@@ -99,7 +100,25 @@ def resolve_frozen(
     for p, what in ((binary, "binary"), (casedir / f"drum_{case}.in", "case file")):
         if not p.exists():
             raise StudyError(f"frozen {what} {p} not found (ensemble.py freeze --help)")
+    _check_vars(study, casedir)
     return Frozen(commit, casedir.resolve(), binary.resolve(), sha256(binary))
+
+
+def _check_vars(study: Study, casedir: Path) -> None:
+    """Every name of the study's `vars` is an index variable of these case files: LIGGGHTS
+    would silently ignore a -var the case never reads."""
+    text = "\n".join(
+        f.read_text(errors="replace")
+        for f in [*casedir.glob("*.in"), *casedir.glob("include/*.in")]
+    )
+    unknown = [
+        n for n in study.vars if not re.search(rf"^variable\s+{re.escape(n)}\s+index\s", text, re.M)
+    ]
+    if unknown:
+        raise StudyError(
+            f"study {study.name}: vars {', '.join(unknown)} are not variables of the case files "
+            f"in {casedir} (no 'variable NAME index' line): the run would ignore them"
+        )
 
 
 def acquire_lock(runs: Path, cases: list[str]) -> list[Path]:
@@ -163,6 +182,7 @@ def _collect(
         "D": study.D,
         "preset": study.preset,
         "revolutions": study.revolutions,
+        "vars": study.vars,
         "N_small": int(info["counts"][1]),
         "N_large": int(info["counts"][2]),
         "phi_reached": info.get("phi_reached"),

@@ -1,0 +1,74 @@
+"""Study definitions of benchmarks/ensemble_studies.toml (benchmarks/ensemblekit/config.py):
+a study's further case variables (`vars`) reach every member's command line, and what a
+member cannot honour is refused with a line that names the key: a variable the runner sets
+itself, a value that is not a number or a word, a name the frozen case files do not define
+(LIGGGHTS would ignore it silently)."""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+import pytest
+
+REPO = Path(__file__).resolve().parents[2]
+sys.path.insert(0, str(REPO / "benchmarks"))
+
+from ensemblekit.config import ConfigError, load_study  # noqa: E402
+from ensemblekit.member import Frozen, command  # noqa: E402
+from ensemblekit.runner import StudyError, resolve_frozen  # noqa: E402
+
+STUDY = """
+seed_pairs = [[15485863, 32452843], [86028121, 49979687]]
+[studies.s]
+preset = "medium"
+D = 0.1
+revolutions = 6
+cases = ["dry"]
+settings = [[0.1, 1.0]]
+seeds = 2
+vars = {VARS}
+"""
+
+
+def _load(tmp_path: Path, vars_toml: str):
+    path = tmp_path / "studies.toml"
+    path.write_text(STUDY.replace("{VARS}", vars_toml))
+    return load_study("s", path)
+
+
+def test_study_vars_reach_every_member_command(tmp_path: Path) -> None:
+    study = _load(tmp_path, '{ paper_counts = 1, fill = 0.4, walls = "primitive" }')
+    frozen = Frozen("abc1234", REPO / "cases", Path("/bin/true"), "0" * 64)
+    for m in study.members():
+        cmd = command(m, study, frozen, tmp_path / m.name, 0)
+        pairs = {cmd[i + 1]: cmd[i + 2] for i, a in enumerate(cmd[:-2]) if a == "-var"}
+        assert pairs["paper_counts"] == "1" and pairs["walls"] == "primitive"
+        assert float(pairs["fill"]) == 0.4
+        assert pairs["seed_small"] == str(m.seeds[0])
+
+
+@pytest.mark.parametrize(
+    ("vars_toml", "named"),
+    [
+        ("{ kn_seed = 500 }", "vars.kn_seed: set by the runner"),
+        ("{ rundir = 'x' }", "vars.rundir: set by the runner"),
+        ("{ paper_counts = true }", "vars.paper_counts must be a number or a word"),
+        ("{ paper_counts = [1] }", "vars.paper_counts must be a number or a word"),
+        ("[1, 2]", "vars must be a table"),
+    ],
+)
+def test_vars_the_runner_cannot_honour_are_refused(
+    tmp_path: Path, vars_toml: str, named: str
+) -> None:
+    with pytest.raises(ConfigError, match=named.replace(".", r"\.")):
+        _load(tmp_path, vars_toml)
+
+
+def test_a_var_the_case_files_do_not_define_is_refused(tmp_path: Path) -> None:
+    study = _load(tmp_path, "{ paper_count = 1 }")  # misspelt: the cases define paper_counts
+    with pytest.raises(StudyError, match="vars paper_count are not variables of the case files"):
+        resolve_frozen(study, "dry", tmp_path, binary=Path("/bin/true"), casedir=REPO / "cases")
+    ok = _load(tmp_path, "{ paper_counts = 1 }")
+    frozen = resolve_frozen(ok, "dry", tmp_path, binary=Path("/bin/true"), casedir=REPO / "cases")
+    assert frozen.casedir == (REPO / "cases").resolve()

@@ -18,6 +18,7 @@ import re
 from pathlib import Path
 
 ATTEMPTS = "attempts.json"
+_LOOP = re.compile(r"^Loop time of (\S+) on \d+ procs", re.M)
 _CKPT = re.compile(r"^checkpoint step (\d+) revolutions \S+ file (\S+) bytes (\d+)\s*$")
 
 
@@ -46,12 +47,27 @@ def _has_size(path: Path, size: int) -> bool:
 
 
 def earlier(rundir: Path) -> list[dict]:
-    """The wall and CPU seconds of the earlier attempts of the run in rundir ([] if none)."""
+    """The wall and CPU seconds of the earlier attempts of the run in rundir. Without
+    attempts.json (an attempt of a runner that did not write one) the earlier work is the sum
+    of LIGGGHTS' loop times in its log.liggghts, marked `from_log` (a lower bound: setups and
+    the interrupted chunk are not in it); [] when there is neither."""
     try:
         rows = json.loads((rundir / ATTEMPTS).read_text())["attempts"]
+        return [
+            {"wall_s": float(r["wall_s"]), "cpu_s": float(r["cpu_s"])}
+            | ({"from_log": True} if r.get("from_log") else {})
+            for r in rows
+        ]
     except (OSError, ValueError, KeyError, TypeError):
+        pass
+    try:
+        loops = _LOOP.findall((rundir / "log.liggghts").read_text(errors="replace"))
+    except OSError:
         return []
-    return [{"wall_s": float(r["wall_s"]), "cpu_s": float(r["cpu_s"])} for r in rows]
+    if not loops:
+        return []
+    total = sum(float(t) for t in loops)
+    return [{"wall_s": total, "cpu_s": total, "from_log": True}]
 
 
 def record(rundir: Path, prior: list[dict], wall_s: float, cpu_s: float) -> None:

@@ -302,6 +302,11 @@ def run_member(
     )
     res = _collect(m, study, frozen, rundir, resdir, wall, cpu, cmd)
     res["attempts"] = len(prior) + 1
+    if any(a.get("from_log") for a in prior):
+        res["cpu_note"] = (
+            "an earlier attempt left no attempts.json: its time is the loop time of its "
+            "finished chunks from log.liggghts (a lower bound)"
+        )
     write_json_atomic(resdir / "member.json", res)
     return res
 

@@ -64,3 +64,14 @@ def test_the_cpu_time_of_a_running_process_is_read_from_proc() -> None:
         pass
     now = os.times()
     assert attempts.process_cpu_s(os.getpid()) == pytest.approx(now.user + now.system, abs=0.05)
+
+
+def test_without_an_attempts_file_the_earlier_work_is_the_logs_loop_time_marked_as_such(
+    tmp_path: Path,
+) -> None:
+    loop = "Loop time of {} on 1 procs for 100 steps with 557 atoms\n"
+    (tmp_path / "log.liggghts").write_text(loop.format(2.5) + "text\n" + loop.format(4.0))
+    assert attempts.earlier(tmp_path) == [{"wall_s": 6.5, "cpu_s": 6.5, "from_log": True}]
+    attempts.record(tmp_path, attempts.earlier(tmp_path), 10.0, 9.0)
+    assert attempts.earlier(tmp_path)[0]["from_log"] is True  # the mark survives a rewrite
+    assert "from_log" not in attempts.earlier(tmp_path)[1]

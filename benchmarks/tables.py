@@ -31,6 +31,7 @@ REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO / "benchmarks"))
 from benchkit import tts  # noqa: E402
 from benchkit.report import _fmt  # noqa: E402  (one number format for table.txt and the docs)
+from ensemblekit.config import load_study  # noqa: E402
 
 RESULTS = REPO / "benchmarks" / "results" / "results.json"
 FIGURES = REPO / "docs" / "figures"
@@ -185,7 +186,10 @@ def tts_markdown() -> str:
     """Time to solution of a full case per setting (benchkit/tts.py), from results.json and the
     dtkn60 ensemble study's verdicts."""
     data = json.loads(RESULTS.read_text())
-    body = tts.markdown(data["rows"], REPO / "benchmarks" / "results" / "ensemble" / "dtkn60")
+    settings = [(x.fraction, x.kn_factor) for x in load_study("dtkn60").settings]
+    body = tts.markdown(
+        data["rows"], REPO / "benchmarks" / "results" / "ensemble" / "dtkn60", settings
+    )
     return body + "\n\n" + caption(data, ["fullmpi", "scaling"])
 
 

@@ -19,7 +19,6 @@ sizes times the frame counts.
 from __future__ import annotations
 
 import os
-import re
 import resource
 import statistics
 import subprocess
@@ -28,28 +27,19 @@ import time
 from pathlib import Path
 
 from . import report
-from .liggghts import REPO
+from .casevars import case_default, case_float
 
 SLICE_COMMAND = "benchmarks/full_slice.sh runs/full_settle runs/full_slice"
-
-
-def _index_value(text: str, name: str) -> str:
-    m = re.search(rf"^variable\s+{name}\s+index\s+(\S+)", text, re.M)
-    if m is None:
-        raise KeyError(f"{name} is not an index variable of the cases")
-    return m.group(1)
 
 
 def full_schedule() -> tuple[int, int]:
     """(particle frames, pair frames) of a full case at the cases' defaults, from their
     definition: outputs every out_every_rev from 0 to `revolutions`, pair frames at the
     pair_times_s times (seconds at 1 rpm) rounded to an output."""
-    common = (REPO / "cases" / "drum_common.in").read_text()
-    full = (REPO / "cases" / "include" / "preset_full.in").read_text()
-    revs = float(_index_value(full, "revolutions"))
-    every = float(_index_value(common, "out_every_rev"))
+    revs = case_float("revolutions", "full")
+    every = case_float("out_every_rev", "full")
     n_out = int(round(revs / every))
-    times = [float(t) for t in _index_value(common, "pair_times_s").split(",")]
+    times = [float(t) for t in case_default("pair_times_s", "full").split(",")]
     pairs = {round(t / 60.0 / every) for t in times if round(t / 60.0 / every) <= n_out}
     return n_out + 1, len(pairs)
 

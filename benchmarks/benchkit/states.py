@@ -16,6 +16,7 @@ from pathlib import Path
 
 import numpy as np
 
+from .casevars import case_float
 from .liggghts import REPO, SCENES, run_scene
 
 DRUM_THICKNESS = 0.015
@@ -65,15 +66,7 @@ def drum_mesh(cache: Path, diameter: float) -> Path:
 def preset_values(preset: str = "demo") -> dict[str, float]:
     """D [m] and steps_per_tc of a case preset (cases/include/preset_<name>.in), defaults of
     cases/drum_common.in where the preset does not set them."""
-    import re
-
-    text = (REPO / "cases" / "include" / f"preset_{preset}.in").read_text()
-    vals = {"D": 0.5, "steps_per_tc": 20.0}
-    for name in vals:
-        m = re.search(rf"^variable\s+{name}\s+index\s+([0-9.eE+-]+)", text, re.M)
-        if m:
-            vals[name] = float(m.group(1))
-    return vals
+    return {name: case_float(name, preset) for name in ("D", "steps_per_tc")}
 
 
 def demo_state(cache: Path, preset: str = "demo") -> Path:

@@ -20,24 +20,32 @@ import math
 from pathlib import Path
 from typing import Mapping, Sequence
 
+from ensemblekit.config import KN_SEED
 from ensemblekit.timestep import damping_ratio, steps_per_contact_time
 
+from .casevars import case_float
+
 ROTATION_S = 360.0  # 6 revolutions at 1 rpm (the paper)
-KN_FULL = 1000.0  # [N/m] cases' k_n of the 0.5 m drum (kn_seed, cases/drum_common.in)
-STEPS_PER_TC = 16.0  # cases' default dt = t_c / 16 (cases/drum_common.in)
-# (dt / t_crit, k_n factor) of the rows besides the cases' default; None = t_c / 16
-SETTINGS: tuple[tuple[float | None, float], ...] = ((None, 1.0), (0.3, 0.25), (0.2, 0.5))
+
+
+def _case_setting() -> tuple[float, float]:
+    """(steps_per_tc, k_n [N/m]) of the full preset by the cases' defaults (D = D_seed)."""
+    return case_float("steps_per_tc", "full"), case_float("kn_seed", "full")
 
 
 def case_dt(
-    kn: float = KN_FULL,
+    kn: float | None = None,
+    steps_per_tc: float | None = None,
     e: float = 0.95,
     d: float = 0.002,
     rho: float = 2500.0,
-    steps_per_tc: float = STEPS_PER_TC,
 ) -> float:
     """The cases' time step (cases/drum_common.in): small-small contact time / steps_per_tc,
-    t_c = pi / (omega0 sqrt(1 - zeta^2)), m* = m_small / 2."""
+    t_c = pi / (omega0 sqrt(1 - zeta^2)), m* = m_small / 2; k_n and steps_per_tc default to
+    the full preset's."""
+    spt_case, kn_case = _case_setting()
+    kn = kn_case if kn is None else kn
+    steps_per_tc = spt_case if steps_per_tc is None else steps_per_tc
     mstar = 0.5 * rho * math.pi / 6.0 * d**3
     zeta = damping_ratio(e)
     w0 = math.sqrt(kn / mstar)
@@ -87,8 +95,11 @@ def _hours(t_step: float | None, steps: float, ranks: int, speed: float | None) 
     return f"{h:.2g} h" if h < 10 else f"{h:.0f} h"
 
 
-def markdown(rows: Sequence[Mapping], ensemble: Path) -> str:
-    """The table: one line per setting, hours on 1, 2, 16 and 64 cores, dry / wet."""
+def markdown(
+    rows: Sequence[Mapping], ensemble: Path, settings: Sequence[tuple[float, float]]
+) -> str:
+    """The table: the cases' default and one line per (dt / t_crit, k_n factor) setting of the
+    ensemble study in `ensemble` (its verdicts), hours on 1, 2, 16 and 64 cores, dry / wet."""
     t1 = {c: _value(rows, "fullmpi", f"lsd_{c}_np1 time per step") for c in ("dry", "wet")}
     s2 = {c: _value(rows, "fullmpi", f"lsd {c} speedup 1 -> 2 ranks") for c in ("dry", "wet")}
     e = {p: _efficiency(rows, p) for p in (16, 64)}
@@ -97,12 +108,13 @@ def markdown(rows: Sequence[Mapping], ensemble: Path) -> str:
         f"| 16 cores (E = {_fmt_e(e[16])}) dry / wet | 64 cores (E = {_fmt_e(e[64])}) dry / wet |"
     )
     lines = [head, "|---|---|---|---|---|---|"]
-    for fraction, kn_factor in SETTINGS:
-        kn = KN_FULL * kn_factor
-        spt = STEPS_PER_TC if fraction is None else _steps_per_tc(fraction)
+    spt_case, kn_case = _case_setting()
+    for fraction, kn_factor in [(None, 1.0), *settings]:
+        kn = KN_SEED * kn_factor if fraction is not None else kn_case
+        spt = spt_case if fraction is None else _steps_per_tc(fraction)
         steps = ROTATION_S / case_dt(kn=kn, steps_per_tc=spt)
         if fraction is None:
-            name = "t_c/16, k_n = 1000 N/m (cases' default)"
+            name = f"t_c/{spt_case:.4g}, k_n = {kn_case:g} N/m (cases' default)"
         else:
             name = (
                 f"{fraction:g} t_crit, k_n = {kn:g} N/m ({_verdict(ensemble, fraction, kn_factor)})"

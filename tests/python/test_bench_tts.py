@@ -37,7 +37,7 @@ def _cells(line: str) -> list[str]:
 
 
 def test_hours_are_steps_times_step_time_over_ranks_times_efficiency(tmp_path: Path) -> None:
-    lines = tts.markdown(_rows(), tmp_path).splitlines()
+    lines = tts.markdown(_rows(), tmp_path, []).splitlines()
     default = _cells(lines[2])
     steps = 360.0 / tts.case_dt()
     assert default[1] == f"{steps:.3g}"
@@ -65,6 +65,7 @@ def test_each_setting_names_the_ensemble_verdict_of_each_case(tmp_path: Path) ->
     (tmp_path / "dry_settings.json").write_text(
         json.dumps([{"dt_over_tcrit": 0.3, "kn_factor": 0.25, "within_noise": "no", "members": 5}])
     )
-    table = tts.markdown(_rows(), tmp_path)
+    table = tts.markdown(_rows(), tmp_path, [(0.3, 0.25), (0.2, 1.0)])
     line = next(ln for ln in table.splitlines() if ln.startswith("| 0.3 t_crit"))
     assert "dry: no (5 members)" in line and "wet: not run yet" in line
+    assert "dry: not run yet" in next(ln for ln in table.splitlines() if "| 0.2 t_crit" in ln)

@@ -242,6 +242,7 @@ TABLES: dict[str, Callable[[], str]] = {
     "ensemble-dtkn60-dry": lambda: ensemble_markdown("dtkn60", "dry"),
     "ensemble-dtkn60-wet": lambda: ensemble_markdown("dtkn60", "wet"),
     "findings-dtkn60-f0.1_k1": lambda: findings_markdown("dtkn60", "f0.1_k1"),
+    "findings-findings40-f0.1_k1": lambda: findings_markdown("findings40", "f0.1_k1"),
 }
 
 

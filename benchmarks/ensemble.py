@@ -18,6 +18,7 @@ SE, errors against the reference setting) are rewritten, with a table and a figu
     ensemble.py status dtkn60                  # members finished, CPU times
     ensemble.py report dtkn60 --markdown       # aggregates, figure, table
     ensemble.py findings dtkn60                # the paper's findings, dry vs wet ensembles
+    ensemble.py trend findings40 dtkn60        # the findings against drum size
 """
 
 from __future__ import annotations
@@ -32,7 +33,7 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-from ensemblekit import findings, plots, report  # noqa: E402
+from ensemblekit import findings, plots, report, trend  # noqa: E402
 from ensemblekit.config import (  # noqa: E402
     DEFAULT_CONFIG,
     REPO,
@@ -192,11 +193,29 @@ def cmd_findings(a) -> int:
             f"--setting {setting.fraction:g} {setting.kn_factor:g} is not a setting of "
             f"{study.name} (settings: {', '.join(s.name for s in study.settings)})"
         )
+    if a.min_members < 1:
+        raise StudyError(f"--min-members must be >= 1, got {a.min_members}")
     try:
-        dest = findings.run(study, setting, paths.results, paths.runs)
+        dest = findings.run(study, setting, paths.results, paths.runs, a.min_members)
     except ValueError as e:
         raise StudyError(str(e)) from None
     print(f"findings of {study.name} {setting.name}: {dest}")
+    return 0
+
+
+def cmd_trend(a) -> int:
+    """The paper's measures against drum size, and whether they extrapolate to 500 mm."""
+    out = a.out if a.out is not None else a.results / "trend"
+    fig = None if a.figure == "none" else Path(a.figure)
+    try:
+        doc = trend.run(a.inputs, a.config, a.results, out, fig)
+    except trend.TrendError as e:
+        raise StudyError(str(e)) from None
+    for case, v in doc["extrapolation"].items():
+        print(f"{case}: {v['sentence']}")
+    print(f"trend of {len(doc['rows'])} rows: {out / 'trend.csv'}, {out / 'trend.json'}")
+    if fig is not None:
+        print(f"figure: {fig}")
     return 0
 
 
@@ -304,7 +323,38 @@ def parser() -> argparse.ArgumentParser:
         default=None,
         help="the setting (default: the study's reference)",
     )
+    p.add_argument(
+        "--min-members",
+        type=int,
+        default=2,
+        help="finished members needed per case (>= 1; one member: the SE of its time average)",
+    )
     p.set_defaults(func=cmd_findings)
+    p = sub.add_parser(
+        "trend",
+        help="the findings against drum size",
+        description=trend.__doc__,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    p.add_argument(
+        "inputs",
+        nargs="+",
+        metavar="STUDY[:SETTING]",
+        help="studies with findings (`ensemble.py findings`); SETTING a setting name such as "
+        "f0.1_k1 (default: the study's first setting)",
+    )
+    p.add_argument(
+        "--out",
+        type=Path,
+        default=None,
+        help="folder of trend.csv / trend.json (default RESULTS/trend)",
+    )
+    p.add_argument(
+        "--figure",
+        default=str(REPO / "docs" / "figures" / "scale_trend.png"),
+        help="the figure, or 'none'",
+    )
+    p.set_defaults(func=cmd_trend)
     p = sub.add_parser("freeze", help=cmd_freeze.__doc__)
     p.add_argument("sha", help="commit of the case files (main's commit the binary was built from)")
     p.add_argument(

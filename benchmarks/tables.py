@@ -31,6 +31,7 @@ REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO / "benchmarks"))
 from benchkit import tts  # noqa: E402
 from benchkit.report import _fmt  # noqa: E402  (one number format for table.txt and the docs)
+from ensemblekit import trend  # noqa: E402
 from ensemblekit.config import load_study  # noqa: E402
 
 RESULTS = REPO / "benchmarks" / "results" / "results.json"
@@ -182,6 +183,15 @@ def findings_markdown(study: str, setting: str) -> str:
     )
 
 
+def trend_markdown() -> str:
+    """The paper's measures against drum size and the verdict on an extrapolation to 500 mm
+    (ensemble.py trend: benchmarks/results/ensemble/trend/trend.json)."""
+    path = REPO / "benchmarks" / "results" / "ensemble" / "trend" / "trend.json"
+    if not path.exists():
+        return "(no scale trend yet: benchmarks/ensemble.py trend STUDY STUDY ...)"
+    return trend.markdown(json.loads(path.read_text()))
+
+
 def tts_markdown() -> str:
     """Time to solution of a full case per setting (benchkit/tts.py), from results.json and the
     dtkn60 ensemble study's verdicts."""
@@ -243,6 +253,7 @@ TABLES: dict[str, Callable[[], str]] = {
     "ensemble-dtkn60-wet": lambda: ensemble_markdown("dtkn60", "wet"),
     "findings-dtkn60-f0.1_k1": lambda: findings_markdown("dtkn60", "f0.1_k1"),
     "findings-findings40-f0.1_k1": lambda: findings_markdown("findings40", "f0.1_k1"),
+    "findings-trend": trend_markdown,
 }
 
 

@@ -166,8 +166,10 @@ def findings_markdown(study: str, setting: str) -> str:
     for c in checks:
         value = c["value"].replace("|", "/")
         out.append(f"| {c['check']}: {c['criterion']} | {c['run']} | **{c['result']}** | {value} |")
-    with open(folder / "members.csv", newline="") as fh:
-        members = list(csv.DictReader(fh))
+    members = []  # drumpost writes members.csv only for groups of more than one run
+    if (folder / "members.csv").exists():
+        with open(folder / "members.csv", newline="") as fh:
+            members = list(csv.DictReader(fh))
     for group in dict.fromkeys(m["group"] for m in members):
         kinds = [m["pattern"] for m in members if m["group"] == group]
         counts = ", ".join(f"{k} {kinds.count(k)}/{len(kinds)}" for k in dict.fromkeys(kinds))
@@ -175,7 +177,7 @@ def findings_markdown(study: str, setting: str) -> str:
     n = {
         g: sum(m["group"] == g for m in members) for g in dict.fromkeys(m["group"] for m in members)
     }
-    size = ", ".join(f"{k} {v} members" for k, v in n.items())
+    size = ", ".join(f"{k} {v} members" for k, v in n.items()) or "one run per case"
     rel = folder.relative_to(REPO)
     return "\n".join(out) + (
         f"\n\n*{size}; `benchmarks/ensemble.py findings {study}` "

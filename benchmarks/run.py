@@ -29,6 +29,9 @@ valgrind --tool=callgrind (noise-free). Groups:
             the work model of the scaling group (each rank's share, imbalance, ghost cost)
   scaling   work model for 2..128 ranks from the full-drum state (load imbalance of equal
             and of balanced slabs and x-z grids, ghost layers) and the 1-rank time per step
+  tts       time to solution of a full case (no simulation): steps and hours on 16 and 64
+            cores at the cases' default and at the setting the dtkn60 ensemble study chooses,
+            from the fullmpi and scaling rows (benchkit/tts.py)
 
 Running a subset (--groups) keeps the other groups' rows of an existing results.json.
 
@@ -58,6 +61,7 @@ import contextlib
 from benchkit import callgrind, fulldrum, fullmpi, fullpost, report, scaling, states, tts  # noqa: E402
 from benchkit.liggghts import REPO, SCENES, liggghts_binary  # noqa: E402
 from benchkit.measure import Variant, as_dict, interleave, ratio  # noqa: E402
+from ensemblekit.config import load_study  # noqa: E402
 
 GROUPS = (
     "models",
@@ -71,6 +75,7 @@ GROUPS = (
     "fullmpiwork",
     "scaling",
     "fullpost",
+    "tts",
 )
 SEED_STEPS = 1.8e6
 SEED_DT = 2.0e-4
@@ -507,6 +512,13 @@ def group_scaling(cfg: Config, cache: Path, work: Path, rows: list, raw: dict) -
     _paper_scaling(state, t1, tts.case_dt(), rows, raw)
 
 
+def group_tts(cfg: Config, cache: Path, work: Path, rows: list, raw: dict) -> None:
+    """Time to solution of a full case at the cases' default and at the setting the dtkn60
+    ensemble study chooses (no simulation: from the fullmpi and scaling rows kept in rows)."""
+    study = load_study("dtkn60")
+    rows += tts.result_rows(rows, REPO / "benchmarks" / "results" / "ensemble" / study.name, study)
+
+
 # grids for the paper estimate: slabs along x, and x-z grids (never cut along the axis y)
 PAPER_GRIDS = [
     (2, 1, 1),
@@ -602,6 +614,7 @@ RUNNERS = {
     "fullmpiwork": group_fullmpiwork,
     "scaling": group_scaling,
     "fullpost": group_fullpost,
+    "tts": group_tts,
 }
 
 

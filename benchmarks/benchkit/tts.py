@@ -20,9 +20,11 @@ import math
 from pathlib import Path
 from typing import Mapping, Sequence
 
-from ensemblekit.config import KN_SEED
+from ensemblekit.choice import choose
+from ensemblekit.config import KN_SEED, Study
 from ensemblekit.timestep import damping_ratio, steps_per_contact_time
 
+from . import report
 from .casevars import case_float
 
 ROTATION_S = 360.0  # 6 revolutions at 1 rpm (the paper)
@@ -87,12 +89,33 @@ def _verdict(ensemble: Path, fraction: float, kn_factor: float) -> str:
     return "within the noise: " + ", ".join(out)
 
 
-def _hours(t_step: float | None, steps: float, ranks: int, speed: float | None) -> str:
-    """Hours on `ranks` cores at `speed` = ranks x E (or the measured speedup)."""
-    if t_step is None or speed is None:
-        return "n/a"
-    h = steps * t_step / speed / 3600.0
-    return f"{h:.2g} h" if h < 10 else f"{h:.0f} h"
+def hours(t_step: float | None, steps: float, speed: float | None) -> float | None:
+    """Hours of `steps` at `t_step` per step on one core, run `speed` times faster."""
+    return None if t_step is None or speed is None else steps * t_step / speed / 3600.0
+
+
+def _h(v: float | None) -> str:
+    return "n/a" if v is None else (f"{v:.2g} h" if v < 10 else f"{v:.0f} h")
+
+
+RANKS = (1, 2, 16, 64)
+
+
+def table_of(rows: Sequence[Mapping], fraction: float | None, kn_factor: float) -> dict:
+    """Steps per case and hours per (ranks, case) of one setting (None = the cases' default):
+    1 core, 2 cores at the measured speedup, 16 and 64 cores at ranks x E of the work model."""
+    t1 = {c: _value(rows, "fullmpi", f"lsd_{c}_np1 time per step") for c in ("dry", "wet")}
+    s2 = {c: _value(rows, "fullmpi", f"lsd {c} speedup 1 -> 2 ranks") for c in ("dry", "wet")}
+    e = {p: _efficiency(rows, p) for p in (16, 64)}
+    spt_case, kn_case = _case_setting()
+    kn = kn_case if fraction is None else KN_SEED * kn_factor
+    spt = spt_case if fraction is None else _steps_per_tc(fraction)
+    steps = ROTATION_S / case_dt(kn=kn, steps_per_tc=spt)
+    speed = {1: dict.fromkeys(t1, 1.0), 2: s2}
+    for p in (16, 64):
+        speed[p] = dict.fromkeys(t1, p * e[p] if e[p] else None)
+    h = {(p, c): hours(t1[c], steps, speed[p][c]) for p in RANKS for c in t1}
+    return {"kn": kn, "steps_per_tc": spt, "steps": steps, "hours": h, "E": e}
 
 
 def markdown(
@@ -100,29 +123,22 @@ def markdown(
 ) -> str:
     """The table: the cases' default and one line per (dt / t_crit, k_n factor) setting of the
     ensemble study in `ensemble` (its verdicts), hours on 1, 2, 16 and 64 cores, dry / wet."""
-    t1 = {c: _value(rows, "fullmpi", f"lsd_{c}_np1 time per step") for c in ("dry", "wet")}
-    s2 = {c: _value(rows, "fullmpi", f"lsd {c} speedup 1 -> 2 ranks") for c in ("dry", "wet")}
     e = {p: _efficiency(rows, p) for p in (16, 64)}
     head = (
         "| setting | steps per case | 1 core dry / wet | 2 cores (measured) dry / wet "
         f"| 16 cores (E = {_fmt_e(e[16])}) dry / wet | 64 cores (E = {_fmt_e(e[64])}) dry / wet |"
     )
     lines = [head, "|---|---|---|---|---|---|"]
-    spt_case, kn_case = _case_setting()
     for fraction, kn_factor in [(None, 1.0), *settings]:
-        kn = KN_SEED * kn_factor if fraction is not None else kn_case
-        spt = spt_case if fraction is None else _steps_per_tc(fraction)
-        steps = ROTATION_S / case_dt(kn=kn, steps_per_tc=spt)
+        t = table_of(rows, fraction, kn_factor)
         if fraction is None:
-            name = f"t_c/{spt_case:.4g}, k_n = {kn_case:g} N/m (cases' default)"
+            name = f"t_c/{t['steps_per_tc']:.4g}, k_n = {t['kn']:g} N/m (cases' default)"
         else:
-            name = (
-                f"{fraction:g} t_crit, k_n = {kn:g} N/m ({_verdict(ensemble, fraction, kn_factor)})"
-            )
-        cells = [name, f"{steps:.3g}"]
-        for ranks, speed in ((1, dict.fromkeys(t1, 1.0)), (2, s2), (16, None), (64, None)):
-            sp = speed or dict.fromkeys(t1, ranks * e[ranks] if e[ranks] else None)
-            cells.append(" / ".join(_hours(t1[c], steps, ranks, sp[c]) for c in ("dry", "wet")))
+            verdict = _verdict(ensemble, fraction, kn_factor)
+            name = f"{fraction:g} t_crit, k_n = {t['kn']:g} N/m ({verdict})"
+        cells = [name, f"{t['steps']:.3g}"]
+        for p in RANKS:
+            cells.append(" / ".join(_h(t["hours"][(p, c)]) for c in ("dry", "wet")))
         lines.append("| " + " | ".join(cells) + " |")
     return "\n".join(lines)
 
@@ -133,3 +149,41 @@ def _fmt_e(v: float | None) -> str:
 
 def _steps_per_tc(fraction: float) -> float:
     return steps_per_contact_time(fraction, 0.95)
+
+
+def result_rows(rows: Sequence[Mapping], ensemble: Path, study: Study) -> list[dict]:
+    """results.json rows (group `tts`): the setting the ensemble study chooses, its steps per
+    case and hours on 16 and 64 cores, next to the cases' default."""
+    c = choose(ensemble, study)
+    out = []
+    for label, fraction, factor in (
+        ("cases' default", None, 1.0),
+        (
+            "chosen setting",
+            *((c.setting.fraction, c.setting.kn_factor) if c.setting else (None, 1.0)),
+        ),
+    ):
+        t = table_of(rows, fraction, factor)
+        what = (
+            f"dt = t_c/{t['steps_per_tc']:.4g}, k_n = {t['kn']:g} N/m"
+            if fraction is None
+            else f"dt = {fraction:g} t_crit, k_n = {t['kn']:g} N/m"
+        )
+        scene = f"full case (6 rev), {label}"
+        detail = what + (f"; {study.name}: {c.reason}" if label == "chosen setting" else "")
+        if label == "chosen setting" and c.undecided:
+            detail += f"; cheaper settings not finished: {', '.join(c.undecided)}"
+        out.append(report.row("tts", scene, "steps per case", t["steps"], "steps", detail))
+        for p in (16, 64):
+            for case in ("dry", "wet"):
+                out.append(
+                    report.row(
+                        "tts",
+                        scene,
+                        f"{case} hours on {p} cores",
+                        t["hours"][(p, case)],
+                        "h",
+                        f"E({p}) = {_fmt_e(t['E'][p])} (work model), 1-rank step of fullmpi",
+                    )
+                )
+    return out

@@ -15,6 +15,7 @@ from pathlib import Path
 from typing import Callable
 
 from . import attempts
+from .choice import cost
 from .config import Member, Study
 from .member import (
     RESULT_FILES,
@@ -379,8 +380,7 @@ def run_study(
 
 
 def cost_weight(m: Member) -> float:
-    """Relative cost of a member: steps ~ 1/dt, dt = f t_crit, t_crit ~ 1/sqrt(k_n)."""
-    return math.sqrt(m.setting.kn_factor) / m.setting.fraction
+    return cost(m.setting)
 
 
 def eta(members: list[Member], paths: Paths) -> str:

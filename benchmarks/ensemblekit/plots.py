@@ -27,24 +27,24 @@ def _plain_log_x(ax) -> None:
 
 
 def _z_panel(ax, sums: list[SettingSummary], ref) -> None:
-    """z_rms (error of S(t) in reference SEs) against CPU time, with the rule's line and each
-    setting's noise level z_null (the z_rms of an identical setting, stats.z_null)."""
+    """z_rms (error of S(t) in reference SEs) against CPU time, with each setting's noise
+    threshold: the 95 % quantile of z_rms over the splits of its and the reference's members
+    (stats.permutation_null); a setting above it is outside the noise."""
     for s in sums:
         if s is ref or not np.isfinite(s.row["z_rms"]):
             continue
         mk, c = _style(s)
         x = s.row["cpu_s_mean"] / 60.0
         ax.plot(x, s.row["z_rms"], mk, color=c, ms=8)
-        if np.isfinite(s.row["z_null"]):
-            ax.plot(x, s.row["z_null"], "_", color="dimgrey", ms=16, mew=2)
-    ax.axhline(1.0, color="k", lw=1.0)
-    ax.text(
-        0.02, 1.0, " rule: z_rms <= 1", transform=ax.get_yaxis_transform(), va="bottom", fontsize=7
-    )
+        if np.isfinite(s.row.get("z_q95", np.nan)):
+            ax.plot(x, s.row["z_q95"], "_", color="dimgrey", ms=16, mew=2)
+    ax.axhline(1.0, color="k", lw=1.0, ls=":")
+    ax.text(0.02, 1.0, " z_rms = 1", transform=ax.get_yaxis_transform(), va="bottom", fontsize=7)
     ax.text(
         0.02,
         0.98,
-        "grey bars: z_null, the z_rms of an identical setting (noise)",
+        "grey bars: 95 % of z_rms when the setting does not matter\n"
+        "(all splits of its and the reference's members); above: outside the noise",
         transform=ax.transAxes,
         va="top",
         fontsize=7,

@@ -99,6 +99,8 @@ def _row(x: SettingSummary, ref: SettingSummary | None) -> dict:
         "restitution_err_max": e_hi,
         "z_rms": math.nan,
         "z_null": math.nan,
+        "z_p": math.nan,
+        "z_q95": math.nan,
         "z_comb_rms": math.nan,
         "dS_steady": math.nan,
         "dS_steady_se": math.nan,
@@ -126,6 +128,8 @@ def _row(x: SettingSummary, ref: SettingSummary | None) -> dict:
         row.update(
             z_rms=e.z_rms,
             z_null=e.z_null,
+            z_p=e.z_p,
+            z_q95=e.z_q95,
             z_comb_rms=e.z_comb_rms,
             dS_steady=e.d_steady,
             dS_steady_se=e.d_steady_se,
@@ -204,7 +208,8 @@ def _write_csv(path: Path, head: list[str], rows: list[list[str]]) -> None:
 def markdown_table(sums: list[SettingSummary]) -> str:
     head = (
         "| dt / t_crit | k_n factor | k_n [N/m] | dt [s] | members | CPU per member [s] "
-        "| steady S ± SE | ΔS_steady ± SE (95 % CI verdict) | z_rms [SE_ref] (noise z_null) "
+        "| steady S ± SE | ΔS_steady ± SE (95 % CI verdict) "
+        "| z_rms [SE_ref] (permutation p; 95 % of the null) "
         "| z_comb | KE / KE_ref (95 % CI verdict) | mean / max overlap / d_small | bridges "
         "| restitution error of one collision | within 1 SE | within the noise |"
     )
@@ -218,7 +223,11 @@ def markdown_table(sums: list[SettingSummary]) -> str:
             else "-"
         )
         welch = f" ({r['welch']})" if r["welch"] else ""
-        z = "-" if ref else f"{_n(r['z_rms'], '.2f')} ({_n(r['z_null'], '.2f')})"
+        z = (
+            "-"
+            if ref
+            else f"{_n(r['z_rms'], '.2f')} (p = {_n(r['z_p'], '.3f')}; {_n(r['z_q95'], '.2f')})"
+        )
         cells = [
             f"{r['dt_over_tcrit']:g}",
             f"{r['kn_factor']:g}",

@@ -10,17 +10,17 @@ one output interval to whole steps), so settings are compared frame by frame.
     difference, 95 % CI      drumpost.significance.compare (Welch)
     z(t) = |mean S(t) - mean S_ref(t)| / SE_ref(t),  z_rms = sqrt(mean_t z^2)
 
-Rule of the study: a setting is "within one standard error of the reference" iff z_rms <= 1
-and |steady S - steady S_ref| <= SE_ref of the steady S. An ensemble of the reference setting
-itself has z_rms near z_null = 2 (5 + 5 members, z_null() below: the difference of two means
-carries both errors, and SE_ref is estimated from k_ref - 1 degrees of freedom), so the rule
-rejects almost every setting, correct or not; "within the noise" (z_rms <= z_null and the Welch
-95 % verdict on the steady S "not resolved") and z_comb_rms (the difference in its combined SE)
-are reported with it.
+Rules of the study: a setting is "within one standard error of the reference" iff z_rms <= 1
+and |steady S - steady S_ref| <= SE_ref of the steady S; an ensemble of the reference setting
+itself fails it (its z_rms is near z_null = 2 for 5 + 5 members: the difference of two means
+carries both errors, and SE_ref is estimated from k_ref - 1 degrees of freedom). "Within the
+noise": the permutation p of z_rms (permutation_null) >= P_NOISE and the Welch 95 % verdict on
+the steady S "not resolved" (report.py adds the one on the kinetic energy).
 """
 
 from __future__ import annotations
 
+import itertools
 import math
 from dataclasses import dataclass
 
@@ -77,16 +77,51 @@ def z_null(k_ref: int, k: int) -> float:
     return math.sqrt((1.0 + k_ref / k) * (k_ref - 1.0) / (k_ref - 3.0))
 
 
+PERMUTATIONS = 5000  # enumerate the splits up to this many, else draw this many (seeded)
+P_NOISE = 0.05  # a setting's S(t) is outside the noise when its permutation p is below this
+
+
+def _z_rms(a: np.ndarray, b: np.ndarray, ok: np.ndarray) -> np.ndarray:
+    """z_rms of groups b against reference groups a (arrays [..., members, frames])."""
+    k = a.shape[-2]
+    se = a.std(axis=-2, ddof=1) / math.sqrt(k)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        z = np.abs(b.mean(axis=-2) - a.mean(axis=-2)) / se
+    good = ok & np.isfinite(z) & (se > 0)
+    return np.sqrt(np.sum(np.where(good, z, 0.0) ** 2, axis=-1) / np.maximum(good.sum(-1), 1))
+
+
+def permutation_null(ref: np.ndarray, other: np.ndarray, ok: np.ndarray) -> np.ndarray:
+    """z_rms of every split of the pooled members into a reference-sized group and the rest
+    (the distribution of z_rms when the setting does not matter: members exchangeable); the
+    observed split is the first. ref, other: [members, frames]; ok: frames that count."""
+    pool = np.vstack([ref, other])
+    n, k = pool.shape[0], ref.shape[0]
+    if math.comb(n, k) <= PERMUTATIONS:
+        splits = [np.array(c) for c in itertools.combinations(range(n), k)]
+    else:
+        rng = np.random.default_rng(2011)
+        splits = [np.arange(k)] + [rng.permutation(n)[:k] for _ in range(PERMUTATIONS - 1)]
+    mask = np.zeros((len(splits), n), dtype=bool)
+    for i, c in enumerate(splits):
+        mask[i, c] = True
+    a = np.stack([pool[m] for m in mask])
+    b = np.stack([pool[~m] for m in mask])
+    return _z_rms(a, b, ok)
+
+
 @dataclass
 class Errors:
     z_rms: float
     z_comb_rms: float
     z_null: float  # z_rms of an identical setting (noise level), z_null()
+    z_p: float  # permutation p of z_rms (share of member splits with z_rms >= the observed)
+    z_q95: float  # 95 % quantile of z_rms over the member splits
     d_steady: float
     d_steady_se: float
     welch: str
     within: str  # the rule: "yes" / "no" / "n/a"
-    within_noise: str  # z_rms <= z_null and the Welch verdict "not resolved"
+    within_noise: str  # z_p >= P_NOISE and the Welch verdict "not resolved"
 
 
 def errors_against(s: SettingStats, ref: SettingStats) -> Errors:
@@ -106,17 +141,25 @@ def errors_against(s: SettingStats, ref: SettingStats) -> Errors:
     z_rms = float(np.sqrt(np.mean(z[ok] ** 2))) if ok.any() else math.nan
     zc_rms = float(np.sqrt(np.mean(zc[ok] ** 2))) if ok.any() else math.nan
     zn = z_null(len(r.members), len(a.members))
+    zp = zq = math.nan
+    if len(r.members) >= 3 and len(a.members) >= 2 and ok.any():
+        null = permutation_null(r.values[:, :n], a.values[:, :n], r.x[:n] > REV_TOLERANCE)
+        zp, zq = float(np.mean(null >= null[0] - 1e-12)), float(np.quantile(null, 0.95))
     if ref.plateau is None or s.plateau is None:
-        return Errors(z_rms, zc_rms, zn, math.nan, math.nan, "", "n/a", "n/a")
+        return Errors(z_rms, zc_rms, zn, zp, zq, math.nan, math.nan, "", "n/a", "n/a")
     c = compare(s.plateau.estimate, ref.plateau.estimate)
     if not math.isfinite(z_rms):
         within = noise = "n/a"
     else:
         within = "yes" if z_rms <= 1.0 and abs(c.difference) <= ref.plateau.estimate.se else "no"
         noise = (
-            "n/a" if not math.isfinite(zn) else ("yes" if z_rms <= zn and not c.resolved else "no")
+            "n/a"
+            if not math.isfinite(zp)
+            else ("yes" if zp >= P_NOISE and not c.resolved else "no")
         )
-    return Errors(z_rms, zc_rms, zn, c.difference, c.se, c.describe("S", "S_ref"), within, noise)
+    return Errors(
+        z_rms, zc_rms, zn, zp, zq, c.difference, c.se, c.describe("S", "S_ref"), within, noise
+    )
 
 
 def mean_se(values: list[float]) -> tuple[float, float]:

@@ -7,9 +7,9 @@ of steps of a setting,
     steps = 360 s / dt,   dt = t_c(k_n) / steps_per_tc,   t_c = pi / omega_d,
     hours(P) = steps x t_step(1 rank) / (P E(P)) / 3600.
 
-The time per step is the one measured at the cases' default setting; a larger dt moves the beads
-further per step, so the neighbour list is rebuilt more often (3 % of the step at the default),
-and the rows of larger steps are lower bounds by that much. A setting's accuracy is what the
+The time per step is the one measured at dt = t_c/16 (`fullmpi`); a larger dt moves the beads
+further per step, so the neighbour list is rebuilt more often (5 % of the step at t_c/16), and
+the rows of larger steps are lower bounds by up to that much per doubling of dt. A setting's accuracy is what the
 ensemble study (benchmarks/ensemble.py) says of it: its verdict is printed in the row.
 """
 

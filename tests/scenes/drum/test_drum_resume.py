@@ -24,8 +24,8 @@ import drum_outputs as do
 import numpy as np
 import pytest
 
-REVS = "0.006"  # 3 checkpoints at 0.002 revolution (676 steps each)
-CKPT = "0.002"
+REVS = "0.012"  # 3 checkpoints at 0.004 revolution (676 steps each at the cases' dt)
+CKPT = "0.004"
 
 
 def _cmd(

@@ -174,9 +174,12 @@ def test_slab_balance_cuts_at_the_work_median(drum_run):
     mesh dumps (1 per particle, 0.35 per mesh facet at its centre: the fix's default costs), is
     within its threshold, where two equal slabs are far off at the segregated start; and the
     particles per rank at the end of the run are even."""
-    lines = _BALANCE.findall(drum_run.output)
-    assert lines, "no balance/slab report in the log"
-    n_slabs, cut, before, after = lines[-1]  # the setup of the rotation run
+    # the rotation runs in checkpoint chunks (cases/include/rotate.in); the report after the
+    # first chunk's "drum: outputs" line is the setup of its run, at step 0 of the rotation
+    head, sep, rotation = drum_run.output.partition("drum: outputs every")
+    lines = _BALANCE.findall(rotation)
+    assert sep and lines, "no balance/slab report in the rotation's log"
+    n_slabs, cut, before, after = lines[0]
     assert int(n_slabs) == 2
     assert float(after) <= 1.05 + 1e-9  # balance_thresh of the cases
     first = _particle_frames(drum_run)[0]

@@ -509,7 +509,7 @@ def group_scaling(cfg: Config, cache: Path, work: Path, rows: list, raw: dict) -
     full = raw.get("full") or {}
     s1 = full.get("lsd_dry_np1") if isinstance(full, dict) else None
     t1 = s1["loop_min"] / s1["steps"] if s1 and s1.get("loop_min") else None
-    _paper_scaling(state, t1, tts.case_dt(), rows, raw)
+    _paper_scaling(state, t1, tts.case_dt(steps_per_tc=fulldrum.MEASURED_STEPS_PER_TC), rows, raw)
 
 
 def group_tts(cfg: Config, cache: Path, work: Path, rows: list, raw: dict) -> None:

@@ -7,8 +7,8 @@
 #   sbatch cases/drum_slurm.sh cases/drum_wet.in -var preset full
 #
 # Submit from the repository root (the job works in the submit folder).  Change the #SBATCH
-# lines for your cluster; with 16 ranks the full preset runs ~0.01 s/step, i.e. ~170,000 steps
-# (one checkpoint, checkpoint_every_rev 0.04) per 30 min: a 24 h job covers ~1 revolution.
+# lines for your cluster; with 16 ranks the full preset takes about 11 h dry and 15 h wet
+# (benchmarks/README.md, "Time to solution"), with a checkpoint every 0.04 revolution (~5 min).
 # LIGGGHTS answers the time limit's SIGTERM by writing restart_forced_liggghts_<step>.data into
 # the working folder; the chain does not use it (it resumes from checkpoints.txt), delete it.
 # Environment: LIGGGHTS_BIN (default build/liggghts), MPIRUN (default "srun" inside Slurm).

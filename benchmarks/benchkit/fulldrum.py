@@ -19,6 +19,10 @@ from . import callgrind, report, states
 from .liggghts import SCENES
 from .measure import Variant, as_dict, interleave
 
+# dt of every full-drum measurement (full, fullcg, fullmpi, scaling): t_c / 16, kept fixed so
+# that the measured rows stay comparable when the cases' default changes
+MEASURED_STEPS_PER_TC = 16
+
 N_SMALL, N_LARGE = states.SEED_N_SMALL, states.SEED_N_LARGE
 CASE_COMMAND = (
     "build/liggghts -in cases/drum_dry.in -var preset full -var revolutions 0 "
@@ -134,7 +138,7 @@ def _variants(state: Path, mesh: Path, nsteps: int) -> list[Variant]:
             "drywalls": drywalls,
             "walls": walls,
             "nsteps": nsteps,
-            "steps_per_tc": 16,
+            "steps_per_tc": MEASURED_STEPS_PER_TC,
             "pgrid": "1 1 1" if np == 1 else "* 1 1",
             "balance": 1 if np > 1 else 0,
         }

@@ -45,7 +45,7 @@ def _base(cache: Path, rundir: Path, wet: int, nsteps: int, np_: int) -> dict[st
         "drywalls": 0,
         "walls": "primitive",
         "nsteps": nsteps,
-        "steps_per_tc": 16,
+        "steps_per_tc": fulldrum.MEASURED_STEPS_PER_TC,
         "pgrid": "1 1 1" if np_ == 1 else "* 1 1",
         "balance": 1 if np_ > 1 else 0,
     }

@@ -9,8 +9,9 @@ of steps of a setting,
 
 The time per step is the one measured at dt = t_c/16 (`fullmpi`); a larger dt moves the beads
 further per step, so the neighbour list is rebuilt more often (5 % of the step at t_c/16), and
-the rows of larger steps are lower bounds by up to that much per doubling of dt. A setting's accuracy is what the
-ensemble study (benchmarks/ensemble.py) says of it: its verdict is printed in the row.
+the rows of larger steps are lower bounds by up to that much per doubling of dt. A setting's
+accuracy is what the ensemble study (benchmarks/ensemble.py) says of it: its verdict is printed
+in the row.
 """
 
 from __future__ import annotations

@@ -70,12 +70,24 @@ def earlier(rundir: Path) -> list[dict]:
     return [{"wall_s": total, "cpu_s": total, "from_log": True}]
 
 
-def record(rundir: Path, prior: list[dict], wall_s: float, cpu_s: float) -> None:
-    """Rewrite attempts.json: the earlier attempts and the running one (atomically)."""
+def record(
+    rundir: Path, prior: list[dict], wall_s: float, cpu_s: float, binary_sha256: str = ""
+) -> None:
+    """Rewrite attempts.json: the earlier attempts and the running one, and the binary that
+    runs them (atomically)."""
     rows = [*prior, {"wall_s": wall_s, "cpu_s": cpu_s}]
     tmp = rundir / (ATTEMPTS + ".tmp")
-    tmp.write_text(json.dumps({"attempts": rows}, indent=1) + "\n")
+    doc = {"binary_sha256": binary_sha256, "attempts": rows}
+    tmp.write_text(json.dumps(doc, indent=1) + "\n")
     os.replace(tmp, rundir / ATTEMPTS)
+
+
+def binary_of(rundir: Path) -> str | None:
+    """sha256 of the binary the earlier attempts ran with (attempts.json), None if unknown."""
+    try:
+        return json.loads((rundir / ATTEMPTS).read_text()).get("binary_sha256") or None
+    except (OSError, ValueError, AttributeError):
+        return None
 
 
 def process_cpu_s(pid: int) -> float:

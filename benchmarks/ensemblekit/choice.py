@@ -1,7 +1,8 @@
 """The setting a study chooses: the cheapest (dt / t_crit, k_n factor) that is within the noise
 of the reference in every case of the study, among the settings all of whose members have
 finished (docs/stability.md, "Ensemble study of the time step and the stiffness"). The cases'
-defaults follow it (cases/drum_common.in: steps_per_tc, kn_seed; test_case_defaults_follow_study).
+defaults follow it (cases/drum_common.in: steps_per_tc, kn_seed; tests/python/
+test_case_defaults_follow_study.py).
 """
 
 from __future__ import annotations
@@ -51,7 +52,7 @@ def choose(results: Path, study: Study) -> Choice:
 
     ranked = sorted(study.settings, key=cost)
     ok = [s for s in ranked if state(s) == "ok"]
-    if not ok:
+    if state(study.reference) != "ok" or not ok:
         return Choice(
             None, f"the reference {study.reference.name} is not finished in every case", ()
         )

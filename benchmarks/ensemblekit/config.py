@@ -18,14 +18,18 @@ RESTITUTION = 0.95  # cases/drum_common.in: restitution default (enters t_c / t_
 
 KEYS = {"preset", "D", "revolutions", "cases", "settings", "seeds", "cell", "frozen", "vars"}
 # -var names the runner sets itself (member.command): a study's `vars` may not set them
-RUNNER_VARS = {"casedir", "preset", "D", "revolutions", "seed_small", "seed_large"} | {
-    "steps_per_tc",
-    "kn_seed",
-    "dt_check_warn",
-    "rundir",
-    "resume",
-    "overwrite",
-}
+RUNNER_VARS = (
+    {"casedir", "preset", "D", "revolutions", "seed_small", "seed_large"}
+    | {
+        "steps_per_tc",
+        "kn_seed",
+        "dt_check_warn",
+        "rundir",
+        "resume",
+        "overwrite",
+    }
+    | {"kn", "dt", "restitution", "D_seed"}
+)  # these set or enter dt and k_n: the setting's job
 
 
 class ConfigError(ValueError):

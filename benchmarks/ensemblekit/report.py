@@ -12,6 +12,7 @@ import numpy as np
 
 from drumpost.significance import Estimate, compare
 
+from .choice import cost
 from .config import RESTITUTION, Setting, Study
 from .member import read_result
 from .stats import SettingStats, errors_against, mean_se, member_curves, plateau, reference_stages
@@ -257,8 +258,9 @@ def _n(v: float, spec: str) -> str:
 
 
 def choice(sums: list[SettingSummary], complete: bool) -> str:
-    """The rule (cheapest setting within one SE of the reference) and, next to it, the cheapest
-    setting within the noise of the reference (stats.errors_against)."""
+    """For this case alone: the cheapest setting within one SE of the reference and the cheapest
+    within the noise (stats.errors_against), by cost (choice.cost). The presets' default is
+    the one within the noise in every case (choice.choose)."""
     note = "" if complete else " (among the settings finished so far)"
     out = []
     for key, what in (
@@ -268,9 +270,10 @@ def choice(sums: list[SettingSummary], complete: bool) -> str:
         ok = [s for s in sums if s.row[key] in ("yes", "reference")]
         if not any(s.row[key] == "reference" for s in ok):
             return "no reference ensemble yet"
-        best = min(ok, key=lambda s: s.row["cpu_s_mean"])
+        best = min(ok, key=lambda s: cost(s.setting))
         out.append(
-            f"cheapest setting {what}{note}: dt = {best.row['dt_over_tcrit']:g} t_crit, "
+            f"in this case, cheapest setting {what}{note}: "
+            f"dt = {best.row['dt_over_tcrit']:g} t_crit, "
             f"k_n x {best.row['kn_factor']:g} ({best.row['cpu_s_mean']:.0f} CPU s per member)"
         )
     return "; ".join(out)

@@ -241,7 +241,7 @@ def run_member(
         res["attempts"] = ran.get("attempts", 1)
         write_json_atomic(resdir / "member.json", res)
         return res
-    prior, step = _prepare_rundir(m, rundir, log)
+    prior, step = _prepare_rundir(m, rundir, frozen, log)
     if step is not None:
         cmd = [*cmd, "-var", "resume", "1"]
     screen = paths.runs / f"{m.name}.screen.txt"
@@ -250,7 +250,7 @@ def run_member(
 
     def tick(elapsed: float, cpu_now: float) -> None:
         if rundir.exists():
-            attempts.record(rundir, prior, elapsed, cpu_now)
+            attempts.record(rundir, prior, elapsed, cpu_now, frozen.binary_sha256)
         rev = rotation_progress(rundir, screen)
         if rev is None:
             log(f"{m.name}: filling/settling, {elapsed / 60:.1f} min")
@@ -267,7 +267,7 @@ def run_member(
 
     rc, wall, cpu = run_liggghts(cmd, paths.runs, screen, tick, tick_s)
     if rundir.exists():
-        attempts.record(rundir, prior, wall, cpu)
+        attempts.record(rundir, prior, wall, cpu, frozen.binary_sha256)
     wall += sum(a["wall_s"] for a in prior)
     cpu += sum(a["cpu_s"] for a in prior)
     if rc < 0:
@@ -312,13 +312,19 @@ def run_member(
     return res
 
 
-def _prepare_rundir(m: Member, rundir: Path, log: Log) -> tuple[list[dict], int | None]:
-    """An interrupted attempt's run folder: kept when it holds a complete checkpoint (returns
-    the earlier attempts and the checkpoint's step), else removed (returns [], None)."""
+def _prepare_rundir(
+    m: Member, rundir: Path, frozen: Frozen, log: Log
+) -> tuple[list[dict], int | None]:
+    """An interrupted attempt's run folder: kept when it holds a complete checkpoint made with
+    this binary (returns the earlier attempts and the checkpoint's step), else removed (returns
+    [], None)."""
     if not rundir.exists():
         return [], None
     step = attempts.resume_step(rundir)
-    if step is None:
+    other = attempts.binary_of(rundir) not in (None, frozen.binary_sha256)
+    if step is None or other:
+        if other:
+            log(f"{m.name}: its unfinished attempt ran with another binary; starting again")
         log(f"{m.name}: removing the run folder of an unfinished attempt ({rundir})")
         shutil.rmtree(rundir)
         return [], None

@@ -120,7 +120,7 @@ class Errors:
     d_steady: float
     d_steady_se: float
     welch: str
-    within: str  # the rule: "yes" / "no" / "n/a"
+    within: str  # within one SE: "yes" / "no" / "n/a"
     within_noise: str  # z_p >= P_NOISE and the Welch verdict "not resolved"
 
 

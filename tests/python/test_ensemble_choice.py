@@ -68,3 +68,9 @@ def test_unfinished_settings_decide_nothing_and_are_named_when_cheaper(tmp_path:
 def test_without_a_finished_reference_nothing_is_chosen(tmp_path: Path) -> None:
     _write(tmp_path, "dry", {"f0.1_k1": (2, "reference")})
     assert choose(tmp_path, STUDY).setting is None
+
+
+def test_verdicts_against_an_unfinished_reference_choose_nothing(tmp_path: Path) -> None:
+    for case in ("dry", "wet"):
+        _write(tmp_path, case, {"f0.1_k1": (2, "reference"), "f0.2_k1": (3, "yes")})
+    assert choose(tmp_path, STUDY).setting is None

@@ -24,8 +24,9 @@ import drum_outputs as do
 import numpy as np
 import pytest
 
-REVS = "0.012"  # 3 checkpoints at 0.004 revolution (676 steps each at the cases' dt)
-CKPT = "0.004"
+REVS = "0.0225"  # 3 checkpoints at 0.0075 revolution (1267 steps, ~0.3 s each at the cases' dt;
+# 3 x 1267 >= the 3800 steps of the rotation, so the third chunk ends the run)
+CKPT = "0.0075"
 
 
 def _cmd(

@@ -187,13 +187,14 @@ _NROT = re.compile(r"^drum: period T = \S+ s \(Froude \S+\), (\S+) revolutions =
 _DUMP_STEP = re.compile(r"particles_(\d+)\.dump(\.gz)?$")
 
 
-def rotation_progress(rundir: Path, screen: Path) -> float | None:
-    """Revolutions reached by the rotation phase, from the last particle dump (the thermo log is
-    block-buffered); None while filling and settling (no dump yet)."""
+def rotation_progress(rundir: Path, screen: Path, since: float = 0.0) -> float | None:
+    """Revolutions reached by the rotation phase, from the last particle dump written at or
+    after `since` (a time.time(); a resumed attempt rewrites the dumps of an interrupted one;
+    the thermo log is block-buffered); None while filling and settling (no such dump yet)."""
     steps = [
         int(m.group(1))
         for p in rundir.glob("particles_*.dump*")
-        if (m := _DUMP_STEP.search(p.name))
+        if (m := _DUMP_STEP.search(p.name)) and p.stat().st_mtime >= since
     ]
     try:
         m = _NROT.search(screen.read_text(errors="replace"))

@@ -247,11 +247,12 @@ def run_member(
     screen = paths.runs / f"{m.name}.screen.txt"
 
     start: list[tuple[float, float]] = [] if step is not None else [(0.0, 0.0)]
+    started = time.time() - 1.0  # dumps of this attempt (1 s for the file times' resolution)
 
     def tick(elapsed: float, cpu_now: float) -> None:
         if rundir.exists():
             attempts.record(rundir, prior, elapsed, cpu_now, frozen.binary_sha256)
-        rev = rotation_progress(rundir, screen)
+        rev = rotation_progress(rundir, screen, started)
         if rev is None:
             log(f"{m.name}: filling/settling, {elapsed / 60:.1f} min")
             return

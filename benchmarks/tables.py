@@ -255,6 +255,7 @@ TABLES: dict[str, Callable[[], str]] = {
     "ensemble-dtkn60-wet": lambda: ensemble_markdown("dtkn60", "wet"),
     "findings-dtkn60-f0.1_k1": lambda: findings_markdown("dtkn60", "f0.1_k1"),
     "findings-findings40-f0.1_k1": lambda: findings_markdown("findings40", "f0.1_k1"),
+    "findings-findings60-f0.2_k1": lambda: findings_markdown("findings60", "f0.2_k1"),
     "findings-trend": trend_markdown,
 }
 

@@ -19,6 +19,7 @@ SE, errors against the reference setting) are rewritten, with a table and a figu
     ensemble.py report dtkn60 --markdown       # aggregates, figure, table
     ensemble.py findings dtkn60                # the paper's findings, dry vs wet ensembles
     ensemble.py trend findings40 dtkn60        # the findings against drum size
+    ensemble.py compare findings60 fill60      # two ensembles of one drum, B - A
 """
 
 from __future__ import annotations
@@ -33,7 +34,7 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-from ensemblekit import findings, plots, report, trend  # noqa: E402
+from ensemblekit import compare, findings, plots, report, trend  # noqa: E402
 from ensemblekit.config import (  # noqa: E402
     DEFAULT_CONFIG,
     REPO,
@@ -219,6 +220,19 @@ def cmd_trend(a) -> int:
     return 0
 
 
+def cmd_compare(a) -> int:
+    """Two ensembles of one drum: every measure of both, B - A with its 95 % interval."""
+    name = f"compare_{a.a}_vs_{a.b}.png".replace(":", "-")
+    fig = None if a.figure == "none" else Path(a.figure or REPO / "docs" / "figures" / name)
+    try:
+        doc = compare.run(a.a, a.b, a.config, a.results, fig)
+    except trend.TrendError as e:
+        raise StudyError(str(e)) from None
+    print(compare.markdown(doc))
+    print(f"\n{doc['json']}" + (f", figure {fig}" if fig is not None else ""))
+    return 0
+
+
 def cmd_freeze(a) -> int:
     """Frozen case tree <root>/study-<sha> (git worktree, detached) and
     <root>/bin/liggghts-<sha>."""
@@ -248,29 +262,8 @@ def cmd_freeze(a) -> int:
     return 0
 
 
-def parser() -> argparse.ArgumentParser:
-    ap = argparse.ArgumentParser(
-        description=__doc__.split("\n")[0],
-        epilog=__doc__.split("\n", 2)[2],
-        formatter_class=argparse.RawDescriptionHelpFormatter,
-    )
-    ap.add_argument("--config", type=Path, default=DEFAULT_CONFIG, help="study definitions (TOML)")
-    ap.add_argument(
-        "--runs", type=Path, default=REPO / "runs" / "ensemble", help="parent of the run folders"
-    )
-    ap.add_argument(
-        "--results",
-        type=Path,
-        default=REPO / "benchmarks" / "results" / "ensemble",
-        help="parent of the result folders",
-    )
-    ap.add_argument(
-        "--frozen-root",
-        type=Path,
-        default=REPO.parent / "frozen",
-        help="frozen case trees (study-<sha>/) and binaries (bin/liggghts-<sha>)",
-    )
-    sub = ap.add_subparsers(dest="cmd", required=True)
+def _add_member_commands(sub) -> None:
+    """run, status, report: a study and optionally one case."""
     for name, fn, hlp in (
         ("run", cmd_run, "run (or resume) the unfinished members of a study"),
         ("status", cmd_status, "list the members: finished (CPU time, S) or pending"),
@@ -289,30 +282,32 @@ def parser() -> argparse.ArgumentParser:
         if name == "report":
             p.add_argument("--markdown", action="store_true", help="print the tables")
         if name == "run":
-            p.add_argument(
-                "--nice", type=int, default=5, help="niceness of the LIGGGHTS runs (0 = no nice)"
-            )
-            p.add_argument(
-                "--binary",
-                type=Path,
-                default=None,
-                help="LIGGGHTS binary instead of the frozen one (with --casedir; tests)",
-            )
-            p.add_argument(
-                "--casedir", type=Path, default=None, help="case folder instead of the frozen one"
-            )
-            p.add_argument(
-                "--dry-run", action="store_true", help="list the members and the first command only"
-            )
-            p.add_argument(
-                "--max-members", type=int, default=0, help="run at most N members now (0 = all)"
-            )
-            p.add_argument(
-                "--tick",
-                type=float,
-                default=60.0,
-                help="seconds between progress lines of a member",
-            )
+            _add_run_options(p)
+
+
+def _add_run_options(p: argparse.ArgumentParser) -> None:
+    p.add_argument(
+        "--nice", type=int, default=5, help="niceness of the LIGGGHTS runs (0 = no nice)"
+    )
+    p.add_argument(
+        "--binary",
+        type=Path,
+        default=None,
+        help="LIGGGHTS binary instead of the frozen one (with --casedir; tests)",
+    )
+    p.add_argument(
+        "--casedir", type=Path, default=None, help="case folder instead of the frozen one"
+    )
+    p.add_argument(
+        "--dry-run", action="store_true", help="list the members and the first command only"
+    )
+    p.add_argument("--max-members", type=int, default=0, help="run at most N members now (0 = all)")
+    p.add_argument(
+        "--tick", type=float, default=60.0, help="seconds between progress lines of a member"
+    )
+
+
+def _add_findings(sub) -> None:
     p = sub.add_parser("findings", help=cmd_findings.__doc__)
     p.add_argument("study", help="study name in the config")
     p.add_argument(
@@ -330,6 +325,9 @@ def parser() -> argparse.ArgumentParser:
         help="finished members needed per case (>= 1; one member: the SE of its time average)",
     )
     p.set_defaults(func=cmd_findings)
+
+
+def _add_trend(sub) -> None:
     p = sub.add_parser(
         "trend",
         help="the findings against drum size",
@@ -355,6 +353,28 @@ def parser() -> argparse.ArgumentParser:
         help="the figure, or 'none'",
     )
     p.set_defaults(func=cmd_trend)
+
+
+def _add_compare(sub) -> None:
+    p = sub.add_parser(
+        "compare",
+        help="two ensembles of the same drum that differ in one choice",
+        description=compare.__doc__,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    for side in ("a", "b"):
+        p.add_argument(
+            side, metavar=f"STUDY_{side.upper()}[:SETTING]", help="a study with findings"
+        )
+    p.add_argument(
+        "--figure",
+        default=None,
+        help="the figure (default docs/figures/compare_<A>_vs_<B>.png), or 'none'",
+    )
+    p.set_defaults(func=cmd_compare)
+
+
+def _add_freeze(sub) -> None:
     p = sub.add_parser("freeze", help=cmd_freeze.__doc__)
     p.add_argument("sha", help="commit of the case files (main's commit the binary was built from)")
     p.add_argument(
@@ -364,6 +384,36 @@ def parser() -> argparse.ArgumentParser:
         help="binary to copy (default $LIGGGHTS_BIN, else build/liggghts)",
     )
     p.set_defaults(func=cmd_freeze)
+
+
+def parser() -> argparse.ArgumentParser:
+    ap = argparse.ArgumentParser(
+        description=__doc__.split("\n")[0],
+        epilog=__doc__.split("\n", 2)[2],
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    ap.add_argument("--config", type=Path, default=DEFAULT_CONFIG, help="study definitions (TOML)")
+    ap.add_argument(
+        "--runs", type=Path, default=REPO / "runs" / "ensemble", help="parent of the run folders"
+    )
+    ap.add_argument(
+        "--results",
+        type=Path,
+        default=REPO / "benchmarks" / "results" / "ensemble",
+        help="parent of the result folders",
+    )
+    ap.add_argument(
+        "--frozen-root",
+        type=Path,
+        default=REPO.parent / "frozen",
+        help="frozen case trees (study-<sha>/) and binaries (bin/liggghts-<sha>)",
+    )
+    sub = ap.add_subparsers(dest="cmd", required=True)
+    _add_member_commands(sub)
+    _add_findings(sub)
+    _add_trend(sub)
+    _add_compare(sub)
+    _add_freeze(sub)
     return ap
 
 

@@ -31,7 +31,7 @@ REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO / "benchmarks"))
 from benchkit import tts  # noqa: E402
 from benchkit.report import _fmt  # noqa: E402  (one number format for table.txt and the docs)
-from ensemblekit import trend  # noqa: E402
+from ensemblekit import compare, trend  # noqa: E402
 from ensemblekit.config import load_study  # noqa: E402
 
 RESULTS = REPO / "benchmarks" / "results" / "results.json"
@@ -194,6 +194,14 @@ def trend_markdown() -> str:
     return trend.markdown(json.loads(path.read_text()))
 
 
+def compare_markdown(a: str, b: str) -> str:
+    """The comparison of two ensembles of one drum (ensemble.py compare A B)."""
+    path = REPO / "benchmarks" / "results" / "ensemble" / "compare" / f"{a}_vs_{b}.json"
+    if not path.is_file():
+        return f"(no comparison yet: benchmarks/ensemble.py compare {a} {b})"
+    return compare.markdown(json.loads(path.read_text()))
+
+
 def tts_markdown() -> str:
     """Time to solution of a full case per setting (benchkit/tts.py), from results.json and the
     dtkn60 ensemble study's verdicts."""
@@ -257,6 +265,7 @@ TABLES: dict[str, Callable[[], str]] = {
     "findings-findings40-f0.1_k1": lambda: findings_markdown("findings40", "f0.1_k1"),
     "findings-findings60-f0.2_k1": lambda: findings_markdown("findings60", "f0.2_k1"),
     "findings-trend": trend_markdown,
+    "compare-findings60-fill60": lambda: compare_markdown("findings60", "fill60"),
 }
 
 

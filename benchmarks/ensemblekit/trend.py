@@ -144,7 +144,7 @@ def small_weight(study: Study) -> float:
     return v["density"] * math.pi / 6.0 * v["d_small"] ** 3 * v["gravity"]
 
 
-def _read(folder: Path, name: str, src: Source) -> list[dict]:
+def read_csv(folder: Path, name: str, src: Source) -> list[dict]:
     path = folder / name
     if not path.is_file():
         raise TrendError(f"{path}: missing; {src.remedy}")
@@ -180,7 +180,7 @@ def _members(folder: Path, src: Source, case: str, plateau: dict) -> tuple[list[
         names = {m.name for m in src.study.members(case) if m.setting == src.setting}
         pattern = folder / "pattern.csv"
         pats = (
-            [r for r in _read(folder, "pattern.csv", src) if r["label"] in names]
+            [r for r in read_csv(folder, "pattern.csv", src) if r["label"] in names]
             if (pattern.is_file())
             else []
         )
@@ -192,7 +192,7 @@ def _members(folder: Path, src: Source, case: str, plateau: dict) -> tuple[list[
             "pattern": pats[0]["pattern"] if pats else "-",
         }
         return [one], names
-    rows = [r for r in _read(folder, "members.csv", src) if r["group"] == case]
+    rows = [r for r in read_csv(folder, "members.csv", src) if r["group"] == case]
     if len(rows) != int(plateau["members"]):
         raise TrendError(
             f"{folder / 'members.csv'}: {len(rows)} {case} members, plateaus.csv says "
@@ -253,12 +253,12 @@ def case_row(src: Source, case: str, results: Path) -> dict:
     folder = out_dir(results / src.study.name, src.setting)
     if not folder.is_dir():
         raise TrendError(f"{folder}: no findings folder; {src.remedy}")
-    plateaus = {r["label"]: r for r in _read(folder, "plateaus.csv", src)}
+    plateaus = {r["label"]: r for r in read_csv(folder, "plateaus.csv", src)}
     if case not in plateaus:
         raise TrendError(f"{folder / 'plateaus.csv'}: no {case} row; {src.remedy}")
     p = plateaus[case]
     members, names = _members(folder, src, case, p)
-    pattern = _read(folder, "pattern.csv", src) if (folder / "pattern.csv").is_file() else []
+    pattern = read_csv(folder, "pattern.csv", src) if (folder / "pattern.csv").is_file() else []
     row: dict = {"study": src.study.name, "setting": src.setting.name, "case": case}
     row["D [mm]"] = 1000.0 * src.study.D
     row["revolutions [rev]"] = src.study.revolutions
@@ -274,7 +274,7 @@ def case_row(src: Source, case: str, results: Path) -> dict:
     row["t_ss members"] = len(reached)
     _pattern_columns(row, members, names, pattern)
     weight = small_weight(src.study)
-    _force_columns(row, case, names, _read(folder, "force_stats.csv", src), weight)
+    _force_columns(row, case, names, read_csv(folder, "force_stats.csv", src), weight)
     row["m_s g [N]"] = weight
     return {**{k: row[k] for k, _ in COLUMNS}, "member values": row["member values"]}
 
@@ -387,14 +387,14 @@ def _notes(rows: list[dict]) -> list[str]:
     return notes
 
 
-def _plain(value):
+def json_ready(value):
     """JSON value: NaN as null."""
     if isinstance(value, float) and not math.isfinite(value):
         return None
     if isinstance(value, dict):
-        return {k: _plain(v) for k, v in value.items()}
+        return {k: json_ready(v) for k, v in value.items()}
     if isinstance(value, list):
-        return [_plain(v) for v in value]
+        return [json_ready(v) for v in value]
     return value
 
 
@@ -435,7 +435,8 @@ def write(doc: dict, out: Path) -> None:
             w.writerow(
                 {k: (f"{v:.6g}" if isinstance(v, float) else v) for k, v in r.items() if k in keys}
             )
-    (out / "trend.json").write_text(json.dumps(_plain(doc), indent=1, ensure_ascii=False) + "\n")
+    text = json.dumps(json_ready(doc), indent=1, ensure_ascii=False)
+    (out / "trend.json").write_text(text + "\n")
 
 
 def pm(mean: float | None, se: float | None) -> str:
@@ -643,5 +644,5 @@ def run(specs: list[str], config: Path, results: Path, out: Path, fig: Path | No
     doc = build(specs, config, results)
     write(doc, out)
     if fig is not None:
-        figure(_plain(doc), fig)
+        figure(json_ready(doc), fig)
     return doc

@@ -90,13 +90,18 @@ inline double skin_travel_critical_step(double skin, double v_rel, int check_eve
   return skin / (v_rel * n);
 }
 
+// Relative round-off allowed at the limit: a dt computed by another route to be exactly the
+// allowed fraction (a case's steps_per_tc, a study's setting) lands within a few ulps of
+// safe_dt() on either side; 1e-9 of the limit is no physical excess.
+constexpr double kLimitRoundoff = 1e-9;
+
 // One checked element: its critical step and the fraction of it that is allowed.
 struct Limit {
   double t_crit;    // critical step [s]
   double fraction;  // allowed dt / t_crit (0 < fraction <= 1)
   double safe_dt() const { return fraction * t_crit; }
   double ratio(double dt) const { return t_crit > 0.0 ? dt / t_crit : kInfinity; }
-  bool violated(double dt) const { return dt > safe_dt(); }
+  bool violated(double dt) const { return dt > safe_dt() * (1.0 + kLimitRoundoff); }
 };
 
 }  // namespace timestep

@@ -485,9 +485,10 @@ void FixCheckTimestepLSD::evaluate(bool at_setup)
     else snprintf(buf, len, "%s, atom types %d-%d", t.name.c_str(), t.itype, t.jtype);
   };
   const Term &L = terms_[limiting_];
-  const double safe = L.fraction * L.t_crit;
+  const wetdem::timestep::Limit limit{L.t_crit, L.fraction};
+  const double safe = limit.safe_dt();
   ratio_safe_ = dt / safe;
-  const bool exceeded = dt > safe;
+  const bool exceeded = limit.violated(dt);
   char what[400];
   describe(L, what, sizeof what);
   int pos =

@@ -163,3 +163,14 @@ TEST(CriticalTimestep, LimitFraction)
   EXPECT_TRUE(l.violated(2.1e-5));
   EXPECT_NEAR(l.ratio(5e-5), 0.5, 1e-15);
 }
+
+TEST(CriticalTimestep, LimitIgnoresRoundOffButNotAnExcess)
+{
+  // dt set to exactly 0.2 t_crit by another formula: a few ulps above safe_dt() pass,
+  // one part in a million above does not
+  const Limit l{4.11007e-4, 0.2};
+  const double at = l.safe_dt();
+  EXPECT_FALSE(l.violated(std::nextafter(std::nextafter(at, 1.0), 1.0)));
+  EXPECT_FALSE(l.violated(at * (1.0 + 1e-12)));
+  EXPECT_TRUE(l.violated(at * (1.0 + 1e-6)));
+}

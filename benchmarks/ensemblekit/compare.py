@@ -1,0 +1,229 @@
+"""Two ensembles of the same drum that differ in one choice (a study's `vars`, such as the fill
+reading `paper_counts`): per case, every measure of `trend` for A and B, the difference B - A
+with its 95 % interval, and the verdict.
+
+Inputs are the findings folders of the two studies (`ensemble.py findings`), read by
+trend.case_row. Steady S: the ensemble plateaus of plateaus.csv (mean, SE and degrees of
+freedom; one member: its time average). The other measures: the member values, mean ± SE over
+the members (k - 1 degrees of freedom). B - A, its SE sqrt(SE_A^2 + SE_B^2), Welch-Satterthwaite
+degrees of freedom and the Student t interval are drumpost.significance.compare; "resolved" when
+the interval excludes 0, "not resolved" otherwise. The fill each ensemble reached (member.json
+`fill_reached`, the bed's volume share of the drum) and the members' pattern classes stand
+beside them. The two studies must agree in drum, revolutions, setting and seeds; what else
+differs (vars, frozen commit, binary) is listed.
+
+Outputs: benchmarks/results/ensemble/compare/<A>_vs_<B>.json (rows, setup, command) and the
+figure docs/figures/compare_<A>_vs_<B>.png (mean S(t) ± SE of both, dry and wet); the table is
+in docs/findings.md (benchmarks/tables.py, region compare-<A>-<B>).
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+
+from drumpost.significance import Estimate, compare, ensemble_mean
+
+from .config import Study
+from .findings import out_dir
+from .member import read_result
+from .trend import CASES, Source, TrendError, case_row, json_ready, parse_source, pm, read_csv
+
+# (key of trend.case_row, label in the table); steady S first
+MEASURES: tuple[tuple[str, str], ...] = (
+    ("S_ss [-]", "steady S"),
+    ("t_ss [rev]", "time to steady state [rev]"),
+    ("mode amplitude [-]", "angular-mode amplitude"),
+    ("core contrast [-]", "core contrast"),
+    ("coordination number [-]", "coordination number"),
+    ("share above mean [-]", "contacts above the mean force"),
+    ("mean contact force [m_s g]", "mean contact force [m_s g]"),
+    ("bridges per particle [-]", "bridges per particle"),
+    ("bridge / contact force [-]", "bridge / contact force"),
+)
+SAME = ("preset", "D", "revolutions", "settings", "seed_pairs", "cell")
+
+
+def _plateau(src: Source, case: str, results: Path) -> Estimate:
+    folder = out_dir(results / src.study.name, src.setting)
+    row = {r["label"]: r for r in read_csv(folder, "plateaus.csv", src)}[case]
+    n = int(row["members"])
+    return Estimate(float(row["mean"]), float(row["se"]), float(row["dof"]), n, row["kind"])
+
+
+def _estimate(row: dict, key: str) -> Estimate | None:
+    values = [v for v in row["member values"].get(key, []) if math.isfinite(v)]
+    return ensemble_mean(values) if len(values) >= 2 else None
+
+
+def _fill(study: Study, case: str, results: Path) -> float:
+    got = [read_result(results / study.name / m.name) for m in study.members(case)]
+    fills = [float(r["fill_reached"]) for r in got if r is not None and "fill_reached" in r]
+    return float(np.mean(fills)) if fills else math.nan
+
+
+def _measure(name: str, label: str, a: Estimate | None, b: Estimate | None) -> dict:
+    out = {"measure": name, "label": label, "A": None, "B": None, "difference": None}
+    for side, e in (("A", a), ("B", b)):
+        if e is not None:
+            out[side] = {"mean": e.mean, "se": e.se, "dof": e.dof, "n": e.n}
+    if a is None or b is None:
+        out["verdict"] = "n/a (fewer than 2 members with a value)"
+        return out
+    c = compare(b, a)
+    out["difference"] = {"mean": c.difference, "se": c.se, "dof": c.dof, "low": c.low,
+                         "high": c.high}  # fmt: skip
+    out["verdict"] = "resolved" if c.resolved else "not resolved"
+    return out
+
+
+def case_rows(a: Source, b: Source, case: str, results: Path) -> dict:
+    """Fill, patterns and every measure of A and B for one case."""
+    ra, rb = case_row(a, case, results), case_row(b, case, results)
+    rows = [_measure(*MEASURES[0], _plateau(a, case, results), _plateau(b, case, results))]
+    for key, label in MEASURES[1:]:
+        if "bridge" in key and case != "wet":
+            continue
+        rows.append(_measure(key, label, _estimate(ra, key), _estimate(rb, key)))
+    return {
+        "case": case,
+        "fill": [_fill(a.study, case, results), _fill(b.study, case, results)],
+        "members": [ra["members"], rb["members"]],
+        "patterns": [ra["patterns"], rb["patterns"]],
+        "measures": rows,
+    }
+
+
+def _setup(a: Study, b: Study, results: Path) -> dict:
+    """Refuses studies of different drums; lists what else differs."""
+    bad = [k for k in SAME if getattr(a, k) != getattr(b, k)]
+    if bad:
+        raise TrendError(
+            f"{a.name} and {b.name} differ in {', '.join(bad)}: compare needs the same drum, "
+            "revolutions, setting and seeds (use `trend` across drum sizes)"
+        )
+    shas = {}
+    for s in (a, b):
+        got = [read_result(results / s.name / m.name) for m in s.members()]
+        shas[s.name] = sorted({r.get("binary_sha256", "?") for r in got if r is not None})
+    return {
+        "vars": [a.vars, b.vars],
+        "frozen": [a.frozen, b.frozen],
+        "binary_sha256": [shas[a.name], shas[b.name]],
+    }
+
+
+def build(spec_a: str, spec_b: str, config: Path, results: Path) -> dict:
+    a, b = parse_source(spec_a, config), parse_source(spec_b, config)
+    if a.study.name == b.study.name:
+        raise TrendError(f"compare needs two studies, got {a.study.name} twice")
+    setup = _setup(a.study, b.study, results)
+    cases = [c for c in CASES if c in a.study.cases and c in b.study.cases]
+    return {
+        "command": f"benchmarks/ensemble.py compare {a.spec} {b.spec}",
+        "A": a.spec,
+        "B": b.spec,
+        "D [mm]": 1000.0 * a.study.D,
+        "revolutions": a.study.revolutions,
+        "setting": a.setting.name,
+        "setup": setup,
+        "cases": [case_rows(a, b, c, results) for c in cases],
+    }
+
+
+def _cell(side: dict | None) -> str:
+    return "n/a" if side is None else pm(side["mean"], side["se"])
+
+
+def _difference(m: dict) -> str:
+    d = m["difference"]
+    if d is None:
+        return "n/a"
+    return f"{pm(d['mean'], d['se'])} [{d['low']:+.3g}, {d['high']:+.3g}]"
+
+
+def markdown(doc: dict) -> str:
+    a, b = doc["A"], doc["B"]
+    head = f"| case | measure | {a} | {b} | {b} − {a}, 95 % CI | verdict |"
+    lines = [head, "|---|---|---|---|---|---|"]
+    for c in doc["cases"]:
+        fa, fb = (f"{f:.3f}" if f is not None and math.isfinite(f) else "n/a" for f in c["fill"])
+        lines.append(f"| {c['case']} | fill reached | {fa} | {fb} | | |")
+        pa, pb = c["patterns"]
+        lines.append(f"| {c['case']} | pattern classes | {pa} | {pb} | | |")
+        for m in c["measures"]:
+            lines.append(
+                f"| {c['case']} | {m['label']} | {_cell(m['A'])} | {_cell(m['B'])} | "
+                f"{_difference(m)} | {m['verdict']} |"
+            )
+    va, vb = doc["setup"]["vars"]
+    sa, sb = doc["setup"]["binary_sha256"]
+    same_bin = (
+        "the same binary"
+        if sa == sb
+        else "binaries of different sha256 ("
+        + (f"{', '.join(x[:12] for x in sa)} / {', '.join(x[:12] for x in sb)})")
+    )
+    tail = (
+        f"*{doc['D [mm]']:g} mm drum, {doc['revolutions']:g} revolutions, setting "
+        f"{doc['setting']}; vars {va or '{}'} against {vb or '{}'}; {same_bin}; mean ± SE over "
+        f"the members (steady S: the plateau's SE); `{doc['command']}`.*"
+    )
+    return "\n".join([*lines, "", tail])
+
+
+def _curve(results: Path, src: Source, case: str) -> np.ndarray | None:
+    path = results / src.study.name / f"{case}_S_mean.csv"
+    if not path.is_file():
+        return None
+    key = src.setting.name
+    with open(path, newline="") as fh:
+        rows = [r for r in csv.DictReader(fh) if r.get(f"{key}_mean")]
+    return np.array([[float(r["revolutions"]), float(r[f"{key}_mean"]), float(r[f"{key}_se"])]
+                     for r in rows])  # fmt: skip
+
+
+def figure(doc: dict, config: Path, results: Path, path: Path) -> None:
+    """Mean S(t) ± SE of A and B, one panel per case."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    srcs = [parse_source(doc["A"], config), parse_source(doc["B"], config)]
+    cases = [c["case"] for c in doc["cases"]]
+    fig, axes = plt.subplots(1, len(cases), figsize=(5.2 * len(cases), 3.8), sharey=True)
+    for ax, case in zip(np.atleast_1d(axes), cases):
+        for src, colour in zip(srcs, ("#1f5fa8", "#d2691e")):
+            cur = _curve(results, src, case)
+            if cur is None:
+                continue
+            label = f"{src.study.name} {src.study.vars or ''}".strip()
+            ax.plot(cur[:, 0], cur[:, 1], color=colour, lw=1.6, label=label)
+            ax.fill_between(cur[:, 0], cur[:, 1] - cur[:, 2], cur[:, 1] + cur[:, 2],
+                            color=colour, alpha=0.25, lw=0)  # fmt: skip
+        ax.set_title(f"{case}, {doc['D [mm]']:g} mm drum")
+        ax.set_xlabel("revolutions")
+        ax.grid(alpha=0.3)
+    np.atleast_1d(axes)[0].set_ylabel("segregation index S (mean ± SE)")
+    if np.atleast_1d(axes)[0].get_legend_handles_labels()[0]:
+        np.atleast_1d(axes)[0].legend(frameon=False, fontsize=8)
+    fig.tight_layout()
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=130)
+    plt.close(fig)
+
+
+def run(spec_a: str, spec_b: str, config: Path, results: Path, fig: Path | None) -> dict:
+    doc = build(spec_a, spec_b, config, results)
+    out = results / "compare" / f"{doc['A']}_vs_{doc['B']}.json".replace(":", "-")
+    out.parent.mkdir(parents=True, exist_ok=True)
+    out.write_text(json.dumps(json_ready(doc), indent=1, ensure_ascii=False) + "\n")
+    doc["json"] = str(out)
+    if fig is not None:
+        figure(doc, config, results, fig)
+    return doc

@@ -1,0 +1,113 @@
+"""`ensemble.py compare` (benchmarks/ensemblekit/compare.py) on synthetic findings folders of two
+studies of one drum: the steady-S difference, its SE, Welch-Satterthwaite degrees of freedom and
+95 % interval against scipy's Student t computed here from the written plateaus; a shift of
+3 combined SEs is resolved and one of 0.5 is not; the member-value measures against scipy's
+Welch t-test; two different drums are refused with a line naming the differing keys."""
+
+from __future__ import annotations
+
+import math
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+from scipy import stats
+
+REPO = Path(__file__).resolve().parents[2]
+sys.path.insert(0, str(REPO / "benchmarks"))
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+import ensemble  # noqa: E402
+from ensemblekit import compare, trend  # noqa: E402
+from test_ensemble_trend import PAIRS, SPREAD, write_findings  # noqa: E402
+
+SIGMA = 0.004
+SE = SIGMA * float(np.std(SPREAD, ddof=1)) / 2.0  # SE of the mean of the four members
+
+
+def write_config(path: Path, d_b: float = 0.06) -> Path:
+    lines = [f"seed_pairs = {PAIRS}", ""]
+    for name, d, counts in (("fill_a", 0.06, 0), ("fill_b", d_b, 1)):
+        lines += [
+            f"[studies.{name}]",
+            'preset = "d60"',
+            f"D = {d}",
+            "revolutions = 3.0",
+            'cases = ["dry", "wet"]',
+            "settings = [[0.1, 1.0]]",
+            "seeds = 4",
+            f"vars = {{ paper_counts = {counts} }}",
+            "",
+        ]
+    path.write_text("\n".join(lines))
+    return path
+
+
+def pair(tmp_path: Path, shift_se: float, d_b: float = 0.06):
+    """fill_a's members about 0.30 (dry) and 0.25 (wet), fill_b's shifted by shift_se combined
+    SEs of the difference."""
+    config = write_config(tmp_path / "studies.toml", d_b)
+    results = tmp_path / "results"
+    base = SIGMA * SPREAD
+    shift = shift_se * math.sqrt(2.0) * SE
+    write_findings(results, "fill_a", {"dry": 0.30 + base, "wet": 0.25 + base})
+    write_findings(results, "fill_b", {"dry": 0.30 + shift + base, "wet": 0.25 + shift + base})
+    return config, results
+
+
+def steady(doc: dict, case: str) -> dict:
+    rows = next(c for c in doc["cases"] if c["case"] == case)["measures"]
+    return next(m for m in rows if m["measure"] == "S_ss [-]")
+
+
+def test_a_shift_of_three_standard_errors_is_resolved_with_the_welch_interval(tmp_path: Path):
+    config, results = pair(tmp_path, 3.0)
+    doc = compare.build("fill_a", "fill_b", config, results)
+    m = steady(doc, "dry")
+    se = math.hypot(SE, SE)
+    dof = se**4 / (SE**4 / 3 + SE**4 / 3)  # Welch-Satterthwaite, 3 dof each
+    half = stats.t.ppf(0.975, dof) * se
+    assert m["difference"]["mean"] == pytest.approx(3.0 * se, rel=1e-9)
+    assert m["difference"]["se"] == pytest.approx(se, rel=1e-9)
+    assert m["difference"]["dof"] == pytest.approx(6.0, rel=1e-9)
+    assert m["difference"]["high"] - m["difference"]["mean"] == pytest.approx(half, rel=1e-6)
+    assert m["verdict"] == "resolved"
+    assert steady(doc, "wet")["verdict"] == "resolved"
+
+
+def test_a_shift_of_half_a_standard_error_is_not_resolved(tmp_path: Path):
+    config, results = pair(tmp_path, 0.5)
+    doc = compare.build("fill_a", "fill_b", config, results)
+    assert steady(doc, "dry")["verdict"] == "not resolved"
+    assert steady(doc, "wet")["verdict"] == "not resolved"
+
+
+def test_member_measures_follow_the_welch_t_test(tmp_path: Path):
+    config, results = pair(tmp_path, 3.0)
+    doc = compare.build("fill_a", "fill_b", config, results)
+    rows = next(c for c in doc["cases"] if c["case"] == "wet")["measures"]
+    coord = next(m for m in rows if m["measure"] == "coordination number [-]")
+    same = 4.0 + 0.1 * np.arange(4)  # write_findings' coordination numbers, equal in A and B
+    t = stats.ttest_ind(same, same, equal_var=False)
+    assert coord["difference"]["mean"] == pytest.approx(0.0, abs=1e-12)
+    assert coord["verdict"] == ("resolved" if t.pvalue < 0.05 else "not resolved")
+    assert any(m["measure"] == "bridge / contact force [-]" for m in rows)
+    dry = next(c for c in doc["cases"] if c["case"] == "dry")["measures"]
+    assert not any("bridge" in m["measure"] for m in dry)
+
+
+def test_two_drum_sizes_are_refused(tmp_path: Path):
+    config, results = pair(tmp_path, 3.0, d_b=0.1)
+    with pytest.raises(trend.TrendError, match=r"differ in D: compare needs the same drum"):
+        compare.build("fill_a", "fill_b", config, results)
+
+
+def test_the_command_writes_the_json_and_prints_the_table(tmp_path: Path, capsys):
+    config, results = pair(tmp_path, 3.0)
+    argv = ["--config", str(config), "--results", str(results), "compare", "fill_a", "fill_b"]
+    assert ensemble.main([*argv, "--figure", str(tmp_path / "c.png")]) == 0
+    out = capsys.readouterr().out
+    assert "| dry | steady S |" in out and "fill_b − fill_a, 95 % CI" in out
+    assert (results / "compare" / "fill_a_vs_fill_b.json").is_file()
+    assert (tmp_path / "c.png").stat().st_size > 0

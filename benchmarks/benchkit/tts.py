@@ -16,13 +16,12 @@ in the row.
 
 from __future__ import annotations
 
-import json
 import math
 from pathlib import Path
 from typing import Mapping, Sequence
 
-from ensemblekit.choice import choose
-from ensemblekit.config import KN_SEED, Study
+from ensemblekit.choice import choose, verdicts
+from ensemblekit.config import KN_SEED, Setting, Study
 from ensemblekit.timestep import damping_ratio, steps_per_contact_time
 
 from . import report
@@ -70,23 +69,12 @@ def _efficiency(rows: Sequence[Mapping], ranks: int) -> float | None:
 
 def _verdict(ensemble: Path, fraction: float, kn_factor: float) -> str:
     """The ensemble study's verdict on a setting per case, e.g. 'dry: no (KE), wet: pending'."""
-    out = []
-    for case in ("dry", "wet"):
-        path = ensemble / f"{case}_settings.json"
-        rows = json.loads(path.read_text()) if path.exists() else []
-        row = next(
-            (
-                r
-                for r in rows
-                if math.isclose(r["dt_over_tcrit"], fraction)
-                and math.isclose(r["kn_factor"], kn_factor)
-            ),
-            None,
-        )
-        if row is None:
-            out.append(f"{case}: not run yet")
-        else:
-            out.append(f"{case}: {row['within_noise']} ({row['members']} members)")
+    got = verdicts(ensemble, ("dry", "wet"))
+    name = Setting(fraction, kn_factor).name
+    out = [
+        f"{case}: {v[1]} ({v[0]} members)" if (v := got[case].get(name)) else f"{case}: not run yet"
+        for case in got
+    ]
     return "within the noise: " + ", ".join(out)
 
 

@@ -29,10 +29,10 @@ def cost(s: Setting) -> float:
     return math.sqrt(s.kn_factor) / s.fraction
 
 
-def _verdicts(results: Path, study: Study) -> dict[str, dict[str, tuple[int, str]]]:
+def verdicts(results: Path, cases: tuple[str, ...]) -> dict[str, dict[str, tuple[int, str]]]:
     """case -> setting name -> (members, within_noise) from <results>/<case>_settings.json."""
     out: dict[str, dict[str, tuple[int, str]]] = {}
-    for case in study.cases:
+    for case in cases:
         path = results / f"{case}_settings.json"
         rows = json.loads(path.read_text()) if path.exists() else []
         out[case] = {r["setting"]: (int(r["members"]), str(r["within_noise"])) for r in rows}
@@ -41,11 +41,11 @@ def _verdicts(results: Path, study: Study) -> dict[str, dict[str, tuple[int, str
 
 def choose(results: Path, study: Study) -> Choice:
     """The cheapest setting within the noise in every case (see the module docstring)."""
-    verdicts = _verdicts(results, study)
+    by_case = verdicts(results, study.cases)
     n = len(study.seed_pairs)
 
     def state(s: Setting) -> str:  # "ok", "rejected" or "open"
-        got = [verdicts[c].get(s.name, (0, "n/a")) for c in study.cases]
+        got = [by_case[c].get(s.name, (0, "n/a")) for c in study.cases]
         if any(m == n and v not in ACCEPTED for m, v in got):
             return "rejected"
         return "ok" if all(m == n and v in ACCEPTED for m, v in got) else "open"

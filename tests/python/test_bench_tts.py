@@ -63,7 +63,12 @@ def test_a_quarter_of_the_stiffness_halves_the_steps() -> None:
 
 def test_each_setting_names_the_ensemble_verdict_of_each_case(tmp_path: Path) -> None:
     (tmp_path / "dry_settings.json").write_text(
-        json.dumps([{"dt_over_tcrit": 0.3, "kn_factor": 0.25, "within_noise": "no", "members": 5}])
+        json.dumps(
+            [
+                {"setting": "f0.3_k0.25", "dt_over_tcrit": 0.3, "kn_factor": 0.25}
+                | {"within_noise": "no", "members": 5}
+            ]  # fmt: skip
+        )
     )
     table = tts.markdown(_rows(), tmp_path, [(0.3, 0.25), (0.2, 1.0)])
     line = next(ln for ln in table.splitlines() if ln.startswith("| 0.3 t_crit"))

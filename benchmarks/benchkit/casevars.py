@@ -10,7 +10,8 @@ from .liggghts import REPO
 CASES = REPO / "cases"
 
 
-def _index_value(text: str, name: str) -> str | None:
+def index_value(text: str, name: str) -> str | None:
+    """The value of `variable NAME index VALUE` in a case file's text, None if it has none."""
     m = re.search(rf"^variable\s+{re.escape(name)}\s+index\s+(\S+)", text, re.MULTILINE)
     return None if m is None else m.group(1)
 
@@ -22,7 +23,7 @@ def case_default(name: str, preset: str | None = None) -> str:
     if preset is not None:
         files.insert(0, CASES / "include" / f"preset_{preset}.in")
     for f in files:
-        value = _index_value(f.read_text(), name)
+        value = index_value(f.read_text(), name)
         if value is not None:
             return value
     raise KeyError(f"{name} is not an index variable of {', '.join(str(f) for f in files)}")

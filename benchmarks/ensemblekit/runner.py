@@ -5,7 +5,6 @@ from __future__ import annotations
 import json
 import math
 import os
-import re
 import shutil
 import subprocess
 import time
@@ -13,6 +12,8 @@ from dataclasses import dataclass
 from datetime import datetime, timezone
 from pathlib import Path
 from typing import Callable
+
+from benchkit.casevars import index_value
 
 from . import attempts
 from .choice import cost
@@ -112,9 +113,7 @@ def _check_vars(study: Study, casedir: Path) -> None:
         f.read_text(errors="replace")
         for f in [*casedir.glob("*.in"), *casedir.glob("include/*.in")]
     )
-    unknown = [
-        n for n in study.vars if not re.search(rf"^variable\s+{re.escape(n)}\s+index\s", text, re.M)
-    ]
+    unknown = [n for n in study.vars if index_value(text, n) is None]
     if unknown:
         raise StudyError(
             f"study {study.name}: vars {', '.join(unknown)} are not variables of the case files "

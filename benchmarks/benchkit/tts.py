@@ -21,7 +21,7 @@ from pathlib import Path
 from typing import Mapping, Sequence
 
 from ensemblekit.choice import choose, verdicts
-from ensemblekit.config import KN_SEED, Setting, Study
+from ensemblekit.config import KN_SEED, RESTITUTION, Setting, Study
 from ensemblekit.timestep import damping_ratio, steps_per_contact_time
 
 from . import report
@@ -38,18 +38,15 @@ def _case_setting() -> tuple[float, float]:
 def case_dt(
     kn: float | None = None,
     steps_per_tc: float | None = None,
-    e: float = 0.95,
-    d: float = 0.002,
-    rho: float = 2500.0,
 ) -> float:
     """The cases' time step (cases/drum_common.in): small-small contact time / steps_per_tc,
-    t_c = pi / (omega0 sqrt(1 - zeta^2)), m* = m_small / 2; k_n and steps_per_tc default to
-    the full preset's."""
+    t_c = pi / (omega0 sqrt(1 - zeta^2)), m* = m_small / 2 (d_small, density and restitution
+    of the cases); k_n and steps_per_tc default to the full preset's."""
     spt_case, kn_case = _case_setting()
     kn = kn_case if kn is None else kn
     steps_per_tc = spt_case if steps_per_tc is None else steps_per_tc
-    mstar = 0.5 * rho * math.pi / 6.0 * d**3
-    zeta = damping_ratio(e)
+    mstar = 0.5 * case_float("density") * math.pi / 6.0 * case_float("d_small") ** 3
+    zeta = damping_ratio(RESTITUTION)
     w0 = math.sqrt(kn / mstar)
     return math.pi / (w0 * math.sqrt(1.0 - zeta**2)) / steps_per_tc
 
@@ -137,7 +134,7 @@ def _fmt_e(v: float | None) -> str:
 
 
 def _steps_per_tc(fraction: float) -> float:
-    return steps_per_contact_time(fraction, 0.95)
+    return steps_per_contact_time(fraction, RESTITUTION)
 
 
 def result_rows(rows: Sequence[Mapping], ensemble: Path, study: Study) -> list[dict]:

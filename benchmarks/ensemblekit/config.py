@@ -6,14 +6,15 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import tomllib
+from benchkit.casevars import case_float
 
 from .timestep import steps_per_contact_time
 
 REPO = Path(__file__).resolve().parents[2]
 DEFAULT_CONFIG = REPO / "benchmarks" / "ensemble_studies.toml"
 CASES = ("dry", "wet")
-KN_SEED = 1000.0  # cases/drum_common.in: kn_seed default [N/m] (k_n = kn_seed D / 0.5 m)
-RESTITUTION = 0.95  # cases/drum_common.in: restitution default (enters t_c / t_crit)
+KN_SEED = case_float("kn_seed")  # the cases' default [N/m] (k_n = kn_seed D / 0.5 m)
+RESTITUTION = case_float("restitution")  # the cases' default (enters t_c / t_crit)
 
 
 KEYS = {"preset", "D", "revolutions", "cases", "settings", "seeds", "cell", "frozen", "vars"}

@@ -224,19 +224,17 @@ def _json_default(x):
 def run_member(
     m: Member, study: Study, frozen: Frozen, paths: Paths, nice: int, log: Log, tick_s: float = 60.0
 ) -> dict:
+    """Run (or resume) one member and write its member.json; a LIGGGHTS run that finished
+    earlier is only collected."""
     rundir, resdir = paths.rundir(m), paths.resdir(m)
     if resdir.exists():
         shutil.rmtree(resdir)
     cmd = command(m, study, frozen, rundir, nice)
     ran = _finished_run(rundir, frozen)
     if ran is not None:
-        log(
-            f"{m.name}: LIGGGHTS run finished earlier ({rundir / 'run.json'}); "
-            "collecting its result"
-        )
-        res = _collect(
-            m, study, frozen, rundir, resdir, ran["wall_s"], ran["cpu_s"], ran["command"]
-        )
+        log(f"{m.name}: LIGGGHTS run finished earlier ({rundir / 'run.json'}); collecting it")
+        times = (ran["wall_s"], ran["cpu_s"], ran["command"])
+        res = _collect(m, study, frozen, rundir, resdir, *times)
         res["attempts"] = ran.get("attempts", 1)
         write_json_atomic(resdir / "member.json", res)
         return res
@@ -244,8 +242,48 @@ def run_member(
     if step is not None:
         cmd = [*cmd, "-var", "resume", "1"]
     screen = paths.runs / f"{m.name}.screen.txt"
+    tick = _progress(m, study, frozen, rundir, screen, prior, log, resumed=step is not None)
+    rc, wall, cpu = run_liggghts(cmd, paths.runs, screen, tick, tick_s)
+    if rundir.exists():
+        attempts.record(rundir, prior, wall, cpu, frozen.binary_sha256)
+    wall += sum(a["wall_s"] for a in prior)
+    cpu += sum(a["cpu_s"] for a in prior)
+    if rc < 0:
+        raise StudyError(
+            f"{m.name}: LIGGGHTS killed by signal {-rc}; the runner stops (rerun to resume)"
+        )
+    if rc != 0:
+        res = _failed(m, frozen, cmd, screen, rc, wall, cpu)
+        resdir.mkdir(parents=True, exist_ok=True)
+        write_json_atomic(resdir / "member.json", res)
+        return res
+    shutil.move(str(screen), rundir / "screen.txt")
+    run = {"wall_s": wall, "cpu_s": cpu, "attempts": len(prior) + 1, "command": cmd}
+    write_json_atomic(rundir / "run.json", run | {"binary_sha256": frozen.binary_sha256})
+    res = _collect(m, study, frozen, rundir, resdir, wall, cpu, cmd)
+    res["attempts"] = len(prior) + 1
+    if any(a.get("from_log") for a in prior):
+        res["cpu_note"] = (
+            "an earlier attempt left no attempts.json: its time is the loop time of its "
+            "finished chunks from log.liggghts (a lower bound)"
+        )
+    write_json_atomic(resdir / "member.json", res)
+    return res
 
-    start: list[tuple[float, float]] = [] if step is not None else [(0.0, 0.0)]
+
+def _progress(
+    m: Member,
+    study: Study,
+    frozen: Frozen,
+    rundir: Path,
+    screen: Path,
+    prior: list[dict],
+    log: Log,
+    resumed: bool,
+) -> Callable[[float, float], None]:
+    """The tick of a running member: records the attempt's times and logs the revolutions done
+    (from the dumps this attempt wrote) with the member's ETA."""
+    start: list[tuple[float, float]] = [] if resumed else [(0.0, 0.0)]
     started = time.time() - 1.0  # dumps of this attempt (1 s for the file times' resolution)
 
     def tick(elapsed: float, cpu_now: float) -> None:
@@ -265,51 +303,25 @@ def run_member(
             f"{elapsed / 60:.1f} min{left}"
         )
 
-    rc, wall, cpu = run_liggghts(cmd, paths.runs, screen, tick, tick_s)
-    if rundir.exists():
-        attempts.record(rundir, prior, wall, cpu, frozen.binary_sha256)
-    wall += sum(a["wall_s"] for a in prior)
-    cpu += sum(a["cpu_s"] for a in prior)
-    if rc < 0:
-        raise StudyError(
-            f"{m.name}: LIGGGHTS killed by signal {-rc}; the runner stops (rerun to resume)"
-        )
-    if rc != 0:
-        text = screen.read_text(errors="replace")
-        err = next((ln for ln in text.splitlines() if ln.startswith("ERROR")), f"exit status {rc}")
-        resdir.mkdir(parents=True, exist_ok=True)
-        res = {
-            "member": m.name,
-            "status": "failed",
-            "error": err[:300],
-            "command": cmd,
-            "commit": frozen.commit,
-            "binary_sha256": frozen.binary_sha256,
-            "cpu_s": cpu,
-            "wall_s": wall,
-        }
-        write_json_atomic(resdir / "member.json", res)
-        return res
-    shutil.move(str(screen), rundir / "screen.txt")
-    write_json_atomic(
-        rundir / "run.json",
-        {
-            "wall_s": wall,
-            "cpu_s": cpu,
-            "attempts": len(prior) + 1,
-            "command": cmd,
-            "binary_sha256": frozen.binary_sha256,
-        },
-    )
-    res = _collect(m, study, frozen, rundir, resdir, wall, cpu, cmd)
-    res["attempts"] = len(prior) + 1
-    if any(a.get("from_log") for a in prior):
-        res["cpu_note"] = (
-            "an earlier attempt left no attempts.json: its time is the loop time of its "
-            "finished chunks from log.liggghts (a lower bound)"
-        )
-    write_json_atomic(resdir / "member.json", res)
-    return res
+    return tick
+
+
+def _failed(
+    m: Member, frozen: Frozen, cmd: list[str], screen: Path, rc: int, wall: float, cpu: float
+) -> dict:
+    """member.json of a run that stopped with an error: its first ERROR line."""
+    text = screen.read_text(errors="replace")
+    err = next((ln for ln in text.splitlines() if ln.startswith("ERROR")), f"exit status {rc}")
+    return {
+        "member": m.name,
+        "status": "failed",
+        "error": err[:300],
+        "command": cmd,
+        "commit": frozen.commit,
+        "binary_sha256": frozen.binary_sha256,
+        "cpu_s": cpu,
+        "wall_s": wall,
+    }
 
 
 def _prepare_rundir(

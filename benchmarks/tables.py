@@ -174,13 +174,18 @@ def findings_markdown(study: str, setting: str) -> str:
         kinds = [m["pattern"] for m in members if m["group"] == group]
         counts = ", ".join(f"{k} {kinds.count(k)}/{len(kinds)}" for k in dict.fromkeys(kinds))
         out.append(f"| final pattern class | {group} | - | {counts} |")
+    if not members and (folder / "pattern.csv").exists():  # one run per case: its own class
+        with open(folder / "pattern.csv", newline="") as fh:
+            for p in csv.DictReader(fh):
+                out.append(f"| final pattern class | {p['label']} | - | {p['pattern']} |")
     n = {
         g: sum(m["group"] == g for m in members) for g in dict.fromkeys(m["group"] for m in members)
     }
     size = ", ".join(f"{k} {v} members" for k, v in n.items()) or "one run per case"
+    flag = "" if members else " --min-members 1"
     rel = folder.relative_to(REPO)
     return "\n".join(out) + (
-        f"\n\n*{size}; `benchmarks/ensemble.py findings {study}` "
+        f"\n\n*{size}; `benchmarks/ensemble.py findings {study}{flag}` "
         f"(the drumpost command: [{rel}/command.txt](../{rel}/command.txt)).*"
     )
 
@@ -264,6 +269,7 @@ TABLES: dict[str, Callable[[], str]] = {
     "findings-dtkn60-f0.1_k1": lambda: findings_markdown("dtkn60", "f0.1_k1"),
     "findings-findings40-f0.1_k1": lambda: findings_markdown("findings40", "f0.1_k1"),
     "findings-findings60-f0.2_k1": lambda: findings_markdown("findings60", "f0.2_k1"),
+    "findings-medium-f0.2_k1": lambda: findings_markdown("medium", "f0.2_k1"),
     "findings-trend": trend_markdown,
     "compare-findings60-fill60": lambda: compare_markdown("findings60", "fill60"),
 }

@@ -1,0 +1,52 @@
+"""The reference docs' relative links lead somewhere: every `[text](path)` of README.md,
+benchmarks/README.md and docs/*.md names a file of the repository, and every `#anchor` into a
+Markdown file names one of its headings (GitHub's slug: lower case, punctuation dropped, spaces
+to hyphens). A figure or result a page shows must be committed with it."""
+
+from __future__ import annotations
+
+import re
+from pathlib import Path
+
+import pytest
+
+REPO = Path(__file__).resolve().parents[2]
+PAGES = [
+    REPO / "README.md",
+    REPO / "benchmarks" / "README.md",
+    *sorted((REPO / "docs").glob("*.md")),
+]
+LINK = re.compile(r"\]\(([^)\s]+)\)")
+EXTERNAL = re.compile(r"^[a-z][a-z0-9+.-]*:")
+
+
+def slug(heading: str) -> str:
+    return re.sub(r"[^\w\- ]", "", heading.strip().lower()).replace(" ", "-")
+
+
+def headings(page: Path) -> set[str]:
+    return {slug(h) for h in re.findall(r"^#+ (.*)$", page.read_text(), re.MULTILINE)}
+
+
+def links(page: Path) -> list[str]:
+    return [t for t in LINK.findall(page.read_text()) if not EXTERNAL.match(t)]
+
+
+def test_the_slug_follows_githubs_rule() -> None:
+    assert slug("Fill: the paper's counts or the paper's fill") == (
+        "fill-the-papers-counts-or-the-papers-fill"
+    )
+    assert slug("Time step and accuracy") == "time-step-and-accuracy"
+
+
+@pytest.mark.parametrize("page", PAGES, ids=lambda p: str(p.relative_to(REPO)))
+def test_every_relative_link_names_a_file_and_a_heading(page: Path) -> None:
+    broken = []
+    for target in links(page):
+        path, _, anchor = target.partition("#")
+        doc = (page.parent / path).resolve() if path else page
+        if not doc.exists():
+            broken.append(f"{target}: no file {doc}")
+        elif anchor and doc.suffix == ".md" and anchor not in headings(doc):
+            broken.append(f"{target}: no heading #{anchor} in {doc.name}")
+    assert not broken, "\n".join(broken)

@@ -4,6 +4,7 @@ cases/include/preset_<preset>.in where the preset sets it, else of cases/drum_co
 from __future__ import annotations
 
 import re
+from pathlib import Path
 
 from .liggghts import REPO
 
@@ -16,12 +17,12 @@ def index_value(text: str, name: str) -> str | None:
     return None if m is None else m.group(1)
 
 
-def case_default(name: str, preset: str | None = None) -> str:
-    """The default of case variable `name` (of `preset` if given); KeyError if the cases do not
-    define it as an index variable."""
-    files = [CASES / "drum_common.in"]
+def case_default(name: str, preset: str | None = None, cases: Path = CASES) -> str:
+    """The default of case variable `name` (of `preset` if given) in the case folder `cases`
+    (default the repository's); KeyError if the cases do not define it as an index variable."""
+    files = [cases / "drum_common.in"]
     if preset is not None:
-        files.insert(0, CASES / "include" / f"preset_{preset}.in")
+        files.insert(0, cases / "include" / f"preset_{preset}.in")
     for f in files:
         value = index_value(f.read_text(), name)
         if value is not None:
@@ -29,5 +30,5 @@ def case_default(name: str, preset: str | None = None) -> str:
     raise KeyError(f"{name} is not an index variable of {', '.join(str(f) for f in files)}")
 
 
-def case_float(name: str, preset: str | None = None) -> float:
-    return float(case_default(name, preset))
+def case_float(name: str, preset: str | None = None, cases: Path = CASES) -> float:
+    return float(case_default(name, preset, cases))

@@ -29,12 +29,14 @@ from pathlib import Path
 from typing import Callable
 
 import numpy as np
+from benchkit.casevars import case_float
 
 from drumpost.dumpio import iter_text_frames
 from drumpost.runinfo import parse_log
 
 from .attempts import process_cpu_s
 from .config import Member, Study
+from .timestep import steps_per_contact_time
 
 D_SMALL = 0.002  # cases/drum_common.in d_small [m]: overlaps are given per d_small
 RESULT_FILES = ("S.csv", "thermo.csv")
@@ -95,8 +97,16 @@ def summary(res: dict) -> str:
     )
 
 
-def command(member: Member, study: Study, frozen: Frozen, rundir: Path, nice: int) -> list[str]:
+def case_setting(member: Member, study: Study, frozen: Frozen) -> tuple[float, float]:
+    """(steps_per_tc, kn_seed) of the member's setting in the frozen case files: dt is the
+    setting's fraction of t_crit at their restitution, k_n its factor times their kn_seed."""
     s = member.setting
+    read = {k: case_float(k, study.preset, frozen.casedir) for k in ("restitution", "kn_seed")}
+    return steps_per_contact_time(s.fraction, read["restitution"]), read["kn_seed"] * s.kn_factor
+
+
+def command(member: Member, study: Study, frozen: Frozen, rundir: Path, nice: int) -> list[str]:
+    steps_per_tc, kn_seed = case_setting(member, study, frozen)
     cmd = [] if nice == 0 else ["nice", "-n", str(nice)]
     # -echo log: the commands go to the run's log.liggghts (not the screen), where drumpost reads
     # the pair dump's column layout (compute pair/gran/local keywords) from
@@ -128,10 +138,10 @@ def command(member: Member, study: Study, frozen: Frozen, rundir: Path, nice: in
         str(member.seeds[1]),
         "-var",
         "steps_per_tc",
-        repr(s.steps_per_tc),
+        repr(steps_per_tc),
         "-var",
         "kn_seed",
-        repr(s.kn_seed),
+        repr(kn_seed),
         "-var",
         "dt_check_warn",
         "yes",

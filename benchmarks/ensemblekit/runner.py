@@ -21,6 +21,7 @@ from .config import Member, Study
 from .member import (
     RESULT_FILES,
     Frozen,
+    case_setting,
     command,
     overlaps,
     parse_run_log,
@@ -160,6 +161,7 @@ def _collect(
     th = write_thermo_csv(rundir / "log.liggghts", resdir / "thermo.csv")
     ov_mean, ov_max = overlaps(rundir) if m.case == "dry" else (math.nan, math.nan)
     s = m.setting
+    steps_per_tc, kn_seed = case_setting(m, study, frozen)
     kn, dt, t_c = info["kn"]
     res = {
         "member": m.name,
@@ -171,8 +173,8 @@ def _collect(
         "seed_index": m.seed_index,
         "seed_small": m.seeds[0],
         "seed_large": m.seeds[1],
-        "steps_per_tc": s.steps_per_tc,
-        "kn_seed": s.kn_seed,
+        "steps_per_tc": steps_per_tc,
+        "kn_seed": kn_seed,
         "kn": kn,
         "dt": dt,
         "t_contact": t_c,

@@ -6,6 +6,9 @@ itself, a value that is not a number or a word, a name the frozen case files do 
 
 from __future__ import annotations
 
+import math
+import re
+import shutil
 import sys
 from pathlib import Path
 
@@ -72,3 +75,27 @@ def test_a_var_the_case_files_do_not_define_is_refused(tmp_path: Path) -> None:
     ok = _load(tmp_path, "{ paper_counts = 1 }")
     frozen = resolve_frozen(ok, "dry", tmp_path, binary=Path("/bin/true"), casedir=REPO / "cases")
     assert frozen.casedir == (REPO / "cases").resolve()
+
+
+def test_a_members_dt_and_stiffness_follow_its_frozen_case_files(tmp_path: Path) -> None:
+    # frozen cases with restitution 0.9 and kn_seed 500: the setting [0.1, 0.5] must run at
+    # k_n = 0.5 x 500 and dt = 0.1 t_crit at e = 0.9 (not at the working tree's values)
+    cases = tmp_path / "cases"
+    shutil.copytree(REPO / "cases", cases)
+    common = cases / "drum_common.in"
+    text = re.sub(r"(?m)^variable restitution\s+index\s+\S+", "variable restitution index 0.9",
+                  common.read_text())  # fmt: skip
+    common.write_text(re.sub(r"(?m)^variable kn_seed\s+index\s+\S+", "variable kn_seed index 500",
+                             text))  # fmt: skip
+    path = tmp_path / "studies.toml"
+    path.write_text(STUDY.replace("{VARS}", "{}").replace("[[0.1, 1.0]]", "[[0.1, 0.5]]"))
+    study = load_study("s", path)
+    m = study.members()[0]
+    cmd = command(m, study, Frozen("abc1234", cases, Path("/bin/true"), "0" * 64), tmp_path, 0)
+    pairs = {cmd[i + 1]: cmd[i + 2] for i, a in enumerate(cmd[:-2]) if a == "-var"}
+    assert float(pairs["kn_seed"]) == 250.0
+    # Verlet spring-dashpot, w0 = 1: t_crit = 2 (sqrt(1 + z^2) - z), t_c = pi / sqrt(1 - z^2)
+    z = -math.log(0.9) / math.sqrt(math.pi**2 + math.log(0.9) ** 2)
+    t_crit = 2.0 * (math.sqrt(1.0 + z * z) - z)
+    t_c = math.pi / math.sqrt(1.0 - z * z)
+    assert float(pairs["steps_per_tc"]) == pytest.approx(t_c / (0.1 * t_crit), rel=1e-12)

@@ -159,7 +159,10 @@ def findings_markdown(study: str, setting: str) -> str:
     one line per check with its verdict at 95 %, then the pattern class of every member."""
     folder = REPO / "benchmarks" / "results" / "ensemble" / study / f"findings_{setting}"
     if not (folder / "checks.csv").exists():
-        return f"(no findings of {study} {setting} yet: benchmarks/ensemble.py findings {study})"
+        return (
+            f"(no findings of {study} {setting} yet: benchmarks/ensemble.py findings {study}; "
+            "one run per case: --min-members 1)"
+        )
     with open(folder / "checks.csv", newline="") as fh:
         checks = list(csv.DictReader(fh))
     out = ["| finding (paper) | ensemble | verdict (95 %) | measured |", "|---|---|---|---|"]

@@ -10,7 +10,9 @@ degrees of freedom and the Student t interval are drumpost.significance.compare;
 the interval excludes 0, "not resolved" otherwise. The fill each ensemble reached (member.json
 `fill_reached`, the bed's volume share of the drum) and the members' pattern classes stand
 beside them. The two studies must agree in drum, revolutions, setting and seeds; what else
-differs (vars, frozen commit, binary) is listed.
+differs (vars, frozen commit, binary) is listed, and an ensemble with fewer members than the
+study's seeds is noted. The studies' members share insertion seeds; Welch treats the two
+ensembles as independent, which can only widen the interval.
 
 Outputs: benchmarks/results/ensemble/compare/<A>_vs_<B>.json (rows, setup, command) and the
 figure docs/figures/compare_<A>_vs_<B>.png (mean S(t) ± SE of both, dry and wet); the table is
@@ -28,7 +30,7 @@ import numpy as np
 
 from drumpost.significance import Estimate, compare, ensemble_mean
 
-from .config import Study
+from .config import Setting, Study
 from .findings import out_dir
 from .member import read_result
 from .trend import CASES, Source, TrendError, case_row, json_ready, parse_source, pm, read_csv
@@ -45,14 +47,24 @@ MEASURES: tuple[tuple[str, str], ...] = (
     ("bridges per particle [-]", "bridges per particle"),
     ("bridge / contact force [-]", "bridge / contact force"),
 )
-SAME = ("preset", "D", "revolutions", "settings", "seed_pairs", "cell")
+SAME = ("preset", "D", "revolutions", "seed_pairs", "cell")
 
 
-def _plateau(src: Source, case: str, results: Path) -> Estimate:
+def _plateau(src: Source, case: str, results: Path) -> tuple[Estimate, list[str]]:
+    """The case's ensemble plateau of plateaus.csv and its flags (not steady, a warning)."""
     folder = out_dir(results / src.study.name, src.setting)
     row = {r["label"]: r for r in read_csv(folder, "plateaus.csv", src)}[case]
-    n = int(row["members"])
-    return Estimate(float(row["mean"]), float(row["se"]), float(row["dof"]), n, row["kind"])
+    try:
+        mean, se, dof = float(row["mean"]), float(row["se"]), float(row["dof"])
+    except ValueError:
+        msg = f"{folder / 'plateaus.csv'}: {case} has no plateau (mean, se, dof)"
+        raise TrendError(msg) from None
+    if not (math.isfinite(mean) and se >= 0 and dof > 0):
+        raise TrendError(f"{folder / 'plateaus.csv'}: {case} plateau {mean} ± {se} (dof {dof})")
+    flags = [] if row["steady_reached"] == "True" else [f"{src.study.name}: not steady"]
+    if row.get("warning"):
+        flags.append(f"{src.study.name}: {row['warning']}")
+    return Estimate(mean, se, dof, int(row["members"]), row["kind"]), flags
 
 
 def _estimate(row: dict, key: str) -> Estimate | None:
@@ -60,13 +72,20 @@ def _estimate(row: dict, key: str) -> Estimate | None:
     return ensemble_mean(values) if len(values) >= 2 else None
 
 
-def _fill(study: Study, case: str, results: Path) -> float:
+def _finished(study: Study, setting: Setting, case: str | None, results: Path) -> list[dict]:
     got = [read_result(results / study.name / m.name) for m in study.members(case)]
-    fills = [float(r["fill_reached"]) for r in got if r is not None and "fill_reached" in r]
+    return [r for r, m in zip(got, study.members(case)) if r is not None and m.setting == setting]
+
+
+def _fill(src: Source, case: str, results: Path) -> float:
+    got = _finished(src.study, src.setting, case, results)
+    fills = [float(r["fill_reached"]) for r in got if r.get("fill_reached") is not None]
     return float(np.mean(fills)) if fills else math.nan
 
 
-def _measure(name: str, label: str, a: Estimate | None, b: Estimate | None) -> dict:
+def _measure(
+    name: str, label: str, a: Estimate | None, b: Estimate | None, flags: list[str] | None = None
+) -> dict:
     out = {"measure": name, "label": label, "A": None, "B": None, "difference": None}
     for side, e in (("A", a), ("B", b)):
         if e is not None:
@@ -77,52 +96,66 @@ def _measure(name: str, label: str, a: Estimate | None, b: Estimate | None) -> d
     c = compare(b, a)
     out["difference"] = {"mean": c.difference, "se": c.se, "dof": c.dof, "low": c.low,
                          "high": c.high}  # fmt: skip
-    out["verdict"] = "resolved" if c.resolved else "not resolved"
+    out["verdict"] = ("resolved" if c.resolved else "not resolved") + (
+        f" ({'; '.join(flags)})" if flags else ""
+    )
     return out
 
 
 def case_rows(a: Source, b: Source, case: str, results: Path) -> dict:
     """Fill, patterns and every measure of A and B for one case."""
     ra, rb = case_row(a, case, results), case_row(b, case, results)
-    rows = [_measure(*MEASURES[0], _plateau(a, case, results), _plateau(b, case, results))]
+    (pa, fa), (pb, fb) = _plateau(a, case, results), _plateau(b, case, results)
+    if pa.kind != pb.kind:
+        raise TrendError(
+            f"{case}: the steady S of {a.spec} is of kind '{pa.kind}', of {b.spec} '{pb.kind}': "
+            "their SEs measure different things (compare ensembles with ensembles)"
+        )
+    rows = [_measure(*MEASURES[0], pa, pb, fa + fb)]
     for key, label in MEASURES[1:]:
         if "bridge" in key and case != "wet":
             continue
         rows.append(_measure(key, label, _estimate(ra, key), _estimate(rb, key)))
     return {
         "case": case,
-        "fill": [_fill(a.study, case, results), _fill(b.study, case, results)],
+        "fill": [_fill(a, case, results), _fill(b, case, results)],
         "members": [ra["members"], rb["members"]],
         "patterns": [ra["patterns"], rb["patterns"]],
         "measures": rows,
     }
 
 
-def _setup(a: Study, b: Study, results: Path) -> dict:
-    """Refuses studies of different drums; lists what else differs."""
-    bad = [k for k in SAME if getattr(a, k) != getattr(b, k)]
+def _setup(a: Source, b: Source, results: Path) -> dict:
+    """Refuses two different drums, revolutions, seeds or settings; lists what else differs."""
+    bad = [k for k in SAME if getattr(a.study, k) != getattr(b.study, k)]
+    bad += ["setting"] if a.setting != b.setting else []
     if bad:
         raise TrendError(
-            f"{a.name} and {b.name} differ in {', '.join(bad)}: compare needs the same drum, "
+            f"{a.spec} and {b.spec} differ in {', '.join(bad)}: compare needs the same drum, "
             "revolutions, setting and seeds (use `trend` across drum sizes)"
         )
-    shas = {}
-    for s in (a, b):
-        got = [read_result(results / s.name / m.name) for m in s.members()]
-        shas[s.name] = sorted({r.get("binary_sha256", "?") for r in got if r is not None})
-    return {
-        "vars": [a.vars, b.vars],
-        "frozen": [a.frozen, b.frozen],
-        "binary_sha256": [shas[a.name], shas[b.name]],
-    }
+    shas = [
+        sorted({r.get("binary_sha256", "?") for r in _finished(s.study, s.setting, None, results)})
+        for s in (a, b)
+    ]
+    return {"vars": [a.study.vars, b.study.vars], "frozen": [a.study.frozen, b.study.frozen],
+            "binary_sha256": shas}  # fmt: skip
 
 
 def build(spec_a: str, spec_b: str, config: Path, results: Path) -> dict:
     a, b = parse_source(spec_a, config), parse_source(spec_b, config)
     if a.study.name == b.study.name:
         raise TrendError(f"compare needs two studies, got {a.study.name} twice")
-    setup = _setup(a.study, b.study, results)
+    setup = _setup(a, b, results)
     cases = [c for c in CASES if c in a.study.cases and c in b.study.cases]
+    rows = [case_rows(a, b, c, results) for c in cases]
+    n_seeds = len(a.study.seed_pairs)
+    partial = [
+        f"{s} {c['case']}: {n} of {n_seeds} members"
+        for c in rows
+        for s, n in zip((a.spec, b.spec), c["members"])
+        if n != n_seeds
+    ]
     return {
         "command": f"benchmarks/ensemble.py compare {a.spec} {b.spec}",
         "A": a.spec,
@@ -131,12 +164,13 @@ def build(spec_a: str, spec_b: str, config: Path, results: Path) -> dict:
         "revolutions": a.study.revolutions,
         "setting": a.setting.name,
         "setup": setup,
-        "cases": [case_rows(a, b, c, results) for c in cases],
+        "cases": rows,
+        "notes": [f"partial ensemble: {p}" for p in partial],
     }
 
 
 def _cell(side: dict | None) -> str:
-    return "n/a" if side is None else pm(side["mean"], side["se"])
+    return "n/a" if side is None else f"{pm(side['mean'], side['se'])} ({side['n']})"
 
 
 def _difference(m: dict) -> str:
@@ -146,9 +180,28 @@ def _difference(m: dict) -> str:
     return f"{pm(d['mean'], d['se'])} [{d['low']:+.3g}, {d['high']:+.3g}]"
 
 
+def _vars(v: dict) -> str:
+    return ", ".join(f"{k} = {x}" for k, x in v.items()) or "none"
+
+
+def _provenance(doc: dict) -> str:
+    """Which vars, frozen commits and binaries the two studies ran with."""
+    (va, vb), (fa, fb) = doc["setup"]["vars"], doc["setup"]["frozen"]
+    sa, sb = doc["setup"]["binary_sha256"]
+    text = f"vars {_vars(va)} against {_vars(vb)}"
+    if fa != fb:
+        text += f"; frozen commits {fa} against {fb}"
+    if not sa or not sb:
+        return text + "; binary unknown (no finished member)"
+    if sa == sb:
+        return text + "; the same binary"
+    short = [", ".join(x[:12] for x in s) for s in (sa, sb)]
+    return text + f"; binaries of different sha256 ({short[0]} / {short[1]})"
+
+
 def markdown(doc: dict) -> str:
     a, b = doc["A"], doc["B"]
-    head = f"| case | measure | {a} | {b} | {b} − {a}, 95 % CI | verdict |"
+    head = f"| case | measure | {a} (members) | {b} (members) | {b} − {a}, 95 % CI | verdict |"
     lines = [head, "|---|---|---|---|---|---|"]
     for c in doc["cases"]:
         fa, fb = (f"{f:.3f}" if f is not None and math.isfinite(f) else "n/a" for f in c["fill"])
@@ -160,20 +213,13 @@ def markdown(doc: dict) -> str:
                 f"| {c['case']} | {m['label']} | {_cell(m['A'])} | {_cell(m['B'])} | "
                 f"{_difference(m)} | {m['verdict']} |"
             )
-    va, vb = doc["setup"]["vars"]
-    sa, sb = doc["setup"]["binary_sha256"]
-    same_bin = (
-        "the same binary"
-        if sa == sb
-        else "binaries of different sha256 ("
-        + (f"{', '.join(x[:12] for x in sa)} / {', '.join(x[:12] for x in sb)})")
-    )
+    notes = [f"- {n[0].upper()}{n[1:]}." for n in doc.get("notes", [])]
     tail = (
         f"*{doc['D [mm]']:g} mm drum, {doc['revolutions']:g} revolutions, setting "
-        f"{doc['setting']}; vars {va or '{}'} against {vb or '{}'}; {same_bin}; mean ± SE over "
-        f"the members (steady S: the plateau's SE); `{doc['command']}`.*"
+        f"{doc['setting']}; {_provenance(doc)}; mean ± SE over the members (steady S: the "
+        f"plateau's SE); `{doc['command']}`.*"
     )
-    return "\n".join([*lines, "", tail])
+    return "\n".join([*lines, "", *(notes + [""] if notes else []), tail])
 
 
 def _curve(results: Path, src: Source, case: str) -> np.ndarray | None:

@@ -6,6 +6,7 @@ to hyphens). A figure or result a page shows must be committed with it."""
 from __future__ import annotations
 
 import re
+import subprocess
 from pathlib import Path
 
 import pytest
@@ -25,7 +26,25 @@ def slug(heading: str) -> str:
 
 
 def headings(page: Path) -> set[str]:
-    return {slug(h) for h in re.findall(r"^#+ (.*)$", page.read_text(), re.MULTILINE)}
+    """Slugs of the page's headings (lines in code fences are not headings)."""
+    prose = re.sub(r"(?ms)^```.*?^```", "", page.read_text())
+    return {slug(h) for h in re.findall(r"^#+ (.*)$", prose, re.MULTILINE)}
+
+
+def tracked() -> set[Path] | None:
+    """The files git tracks (None outside a git checkout: then the disk decides)."""
+    out = subprocess.run(
+        ["git", "-C", str(REPO), "ls-files", "-z"], capture_output=True, text=True, check=False
+    )
+    if out.returncode != 0:
+        return None
+    return {(REPO / f).resolve() for f in out.stdout.split("\0") if f}
+
+
+def exists(path: Path, files: set[Path] | None) -> bool:
+    if files is None or path.is_dir():
+        return path.exists()
+    return path in files
 
 
 def links(page: Path) -> list[str]:
@@ -41,12 +60,12 @@ def test_the_slug_follows_githubs_rule() -> None:
 
 @pytest.mark.parametrize("page", PAGES, ids=lambda p: str(p.relative_to(REPO)))
 def test_every_relative_link_names_a_file_and_a_heading(page: Path) -> None:
-    broken = []
+    broken, files = [], tracked()
     for target in links(page):
         path, _, anchor = target.partition("#")
         doc = (page.parent / path).resolve() if path else page
-        if not doc.exists():
-            broken.append(f"{target}: no file {doc}")
+        if not exists(doc, files):
+            broken.append(f"{target}: no committed file {doc}")
         elif anchor and doc.suffix == ".md" and anchor not in headings(doc):
             broken.append(f"{target}: no heading #{anchor} in {doc.name}")
     assert not broken, "\n".join(broken)

@@ -6,7 +6,9 @@ Welch t-test; two different drums are refused with a line naming the differing k
 
 from __future__ import annotations
 
+import csv
 import math
+import shutil
 import sys
 from pathlib import Path
 
@@ -83,14 +85,32 @@ def test_a_shift_of_half_a_standard_error_is_not_resolved(tmp_path: Path):
     assert steady(doc, "wet")["verdict"] == "not resolved"
 
 
+def _shift_coordination(results: Path, study: str, by: float) -> np.ndarray:
+    """Adds `by` to the wet members' coordination numbers of a findings folder; returns them."""
+    path = results / study / "findings_f0.1_k1" / "force_stats.csv"
+    with open(path, newline="") as fh:
+        rows = list(csv.DictReader(fh))
+    for r in rows:
+        r["coordination_number"] = float(r["coordination_number"]) + by
+    with open(path, "w", newline="") as fh:
+        w = csv.DictWriter(fh, list(rows[0]))
+        w.writeheader()
+        w.writerows(rows)
+    return np.array([r["coordination_number"] for r in rows if r["label"].startswith("wet")])
+
+
 def test_member_measures_follow_the_welch_t_test(tmp_path: Path):
     config, results = pair(tmp_path, 3.0)
+    a = _shift_coordination(results, "fill_a", 0.0)
+    b = _shift_coordination(results, "fill_b", 0.25)
     doc = compare.build("fill_a", "fill_b", config, results)
     rows = next(c for c in doc["cases"] if c["case"] == "wet")["measures"]
     coord = next(m for m in rows if m["measure"] == "coordination number [-]")
-    same = 4.0 + 0.1 * np.arange(4)  # write_findings' coordination numbers, equal in A and B
-    t = stats.ttest_ind(same, same, equal_var=False)
-    assert coord["difference"]["mean"] == pytest.approx(0.0, abs=1e-12)
+    t = stats.ttest_ind(b, a, equal_var=False)
+    ci = t.confidence_interval(0.95)
+    assert coord["difference"]["mean"] == pytest.approx(0.25, rel=1e-9)
+    assert coord["difference"]["low"] == pytest.approx(ci.low, rel=1e-6)
+    assert coord["difference"]["high"] == pytest.approx(ci.high, rel=1e-6)
     assert coord["verdict"] == ("resolved" if t.pvalue < 0.05 else "not resolved")
     assert any(m["measure"] == "bridge / contact force [-]" for m in rows)
     dry = next(c for c in doc["cases"] if c["case"] == "dry")["measures"]
@@ -101,6 +121,52 @@ def test_two_drum_sizes_are_refused(tmp_path: Path):
     config, results = pair(tmp_path, 3.0, d_b=0.1)
     with pytest.raises(trend.TrendError, match=r"differ in D: compare needs the same drum"):
         compare.build("fill_a", "fill_b", config, results)
+
+
+@pytest.mark.parametrize(
+    ("edit", "named"),
+    [
+        (("revolutions = 3.0\ncases", "revolutions = 2.0\ncases", 2), "revolutions"),
+        (("[[0.1, 1.0]]", "[[0.2, 1.0]]", 2), "setting"),
+        (("seeds = 4", "seeds = 3", 2), "seed_pairs"),
+    ],
+)
+def test_other_runs_of_the_drum_are_refused(tmp_path: Path, edit, named):
+    config, results = pair(tmp_path, 3.0)
+    old, new, nth = edit  # change the second study's value only
+    text = config.read_text()
+    at = [k for k in range(len(text)) if text.startswith(old, k)][nth - 1]
+    config.write_text(text[:at] + new + text[at + len(old) :])
+    with pytest.raises(trend.TrendError, match=rf"differ in {named}"):
+        compare.build("fill_a", "fill_b", config, results)
+
+
+def test_a_study_against_itself_is_refused(tmp_path: Path):
+    config, results = pair(tmp_path, 3.0)
+    with pytest.raises(trend.TrendError, match="compare needs two studies, got fill_a twice"):
+        compare.build("fill_a", "fill_a", config, results)
+
+
+def test_an_ensemble_against_one_run_is_refused(tmp_path: Path):
+    config, results = pair(tmp_path, 3.0)
+    shutil.rmtree(results / "fill_b")
+    one = np.array([0.31])
+    folder = write_findings(results, "fill_b", {"dry": one, "wet": one})
+    plateaus = (folder / "plateaus.csv").read_text().splitlines()  # a time average's dof, > 0
+    rows = [plateaus[0]] + [ln.rsplit(",", 1)[0] + ",20" for ln in plateaus[1:]]
+    (folder / "plateaus.csv").write_text("\n".join(rows) + "\n")
+    with pytest.raises(trend.TrendError, match="of kind 'ensemble', of fill_b 'time average'"):
+        compare.build("fill_a", "fill_b", config, results)
+
+
+def test_a_partial_ensemble_is_noted(tmp_path: Path):
+    config, results = pair(tmp_path, 3.0)
+    shutil.rmtree(results / "fill_b")
+    m = 0.3 + SIGMA * SPREAD[:3]
+    write_findings(results, "fill_b", {"dry": m, "wet": m})
+    doc = compare.build("fill_a", "fill_b", config, results)
+    assert "partial ensemble: fill_b dry: 3 of 4 members" in doc["notes"]
+    assert "Partial ensemble: fill_b wet: 3 of 4 members." in compare.markdown(doc)
 
 
 def test_the_command_writes_the_json_and_prints_the_table(tmp_path: Path, capsys):

@@ -12,7 +12,9 @@ particle and mean bridge force / mean contact force (force_stats.csv; bridge mea
 complete bridge lists). Member-spread SEs of a single member are NaN ("n/a").
 
 Extrapolation of steady S to D = 500 mm, per case: weighted least squares S = a + b ln D over
-the scales (weights 1 / SE^2, parameter covariance from the SEs), dof = points - 2. Allowed only
+the scales (weights 1 / SE^2, parameter covariance from the SEs), dof = points - 2; a scale of
+one run per case is left out of the fit (its SE is its time average's and leaves out the spread
+between insertion seeds, so its weight would be too large) and named. Allowed only
 with >= 3 scales, consistent scales (chi^2 p-value >= 0.05; checked first, since an inconsistent
 fit's SEs are too small) and a resolved slope (|b| > t_0.975,dof SE_b); then the prediction with
 its 95 % interval (t_0.975,dof). Otherwise the verdict names the reason.
@@ -304,21 +306,27 @@ def wls_line(x: np.ndarray, y: np.ndarray, se: np.ndarray) -> tuple[np.ndarray, 
     return beta, cov, float(np.sum(w * (y - X @ beta) ** 2))
 
 
-def _fittable(r: dict) -> bool:
-    """A steady S with a positive finite SE, the stage rule's steady state reached."""
+def _unfittable(r: dict) -> str | None:
+    """Why a row cannot enter the fit, None if it can: it needs a steady S (the stage rule's
+    steady state reached) with a positive finite SE of an ensemble; one run's SE is that of its
+    time average, which leaves out the spread between insertion seeds and would overweight it."""
     S, se = r["S_ss [-]"], r["S_ss SE [-]"]
-    return bool(r["S_ss steady"] and np.isfinite(S) and np.isfinite(se) and se > 0)
+    if not (r["S_ss steady"] and np.isfinite(S) and np.isfinite(se) and se > 0):
+        return "no steady S with an SE"
+    if r["S_ss SE kind"] != "ensemble":
+        return "one run per case, its SE without the spread between insertion seeds"
+    return None
 
 
 def extrapolation(rows: list[dict], case: str) -> dict:
     """The verdict on S_ss(500 mm) of one case over the rows' scales (module docstring); rows
-    without a steady S ± SE are left out and named."""
+    that cannot enter the fit are left out and named with the reason."""
     rs = [r for r in rows if r["case"] == case]
-    out = _verdict([r for r in rs if _fittable(r)], case)
-    left = [f"{r['study']} ({r['D [mm]']:g} mm)" for r in rs if not _fittable(r)]
+    out = _verdict([r for r in rs if _unfittable(r) is None], case)
+    left = [f"{r['study']} ({r['D [mm]']:g} mm: {_unfittable(r)})" for r in rs if _unfittable(r)]
     if left:
         out["left out"] = left
-        out["sentence"] += f"; left out (no steady S with an SE): {', '.join(left)}"
+        out["sentence"] += f"; left out: {', '.join(left)}"
     return out
 
 

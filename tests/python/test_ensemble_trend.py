@@ -284,3 +284,25 @@ def test_the_figure_is_written_with_an_extrapolation(tmp_path: Path):
     doc = trend.run([f"s{d:g}" for d in SCALES], config, tmp_path / "r", tmp_path / "o", fig)
     assert doc["extrapolation"]["dry"]["allowed"]
     assert fig.stat().st_size > 10_000
+
+
+def test_a_scale_of_one_run_per_case_is_left_out_of_the_fit(tmp_path: Path):
+    # three ensembles on a line plus a one-run scale far off it: the fit must ignore the run
+    # (its SE, a time average's, leaves out the seed spread) and name it
+    scales = [40.0, 60.0, 100.0, 200.0]
+    config = write_config(tmp_path / "studies.toml", scales)
+    text = config.read_text().replace("seeds = 4\n", "seeds = 1\n", 4)
+    config.write_text(text.replace("seeds = 1\n", "seeds = 4\n", 3))  # s200: one seed
+    results = tmp_path / "results"
+    for d in scales[:3]:
+        m = A + B * math.log(d / 1000.0) + SIGMA * SPREAD
+        write_findings(results, f"s{d:g}", {"dry": m, "wet": m - 0.05})
+    write_findings(results, "s200", {"dry": np.array([0.9]), "wet": np.array([0.9])})
+    doc = trend.build([f"s{d:g}" for d in scales], config, results)
+    v = doc["extrapolation"]["dry"]
+    slope, *_ = independent_fit(scales[:3], [A + B * math.log(d / 1000.0) for d in scales[:3]],
+                                [SE] * 3)  # fmt: skip
+    assert v["points"] == 3 and v["slope"] == pytest.approx(slope, rel=1e-9)
+    assert v["left out"] == [
+        "s200 (200 mm: one run per case, its SE without the spread between insertion seeds)"
+    ]

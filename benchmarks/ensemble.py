@@ -62,7 +62,8 @@ def _paths(a, study: Study) -> Paths:
 def write_reports(
     study: Study, paths: Paths, figures: Path | None, cases: list[str] | None = None
 ) -> None:
-    """Aggregates, table and figure of each case (default: every case) with finished members."""
+    """Aggregates, table and figure of each case (default: every case) with finished members;
+    the figure (errors against cost) only for a study of several settings."""
     paths.results.mkdir(parents=True, exist_ok=True)
     for case in cases or study.cases:
         sums = report.write_aggregates(study, paths.results, case)
@@ -80,7 +81,7 @@ def write_reports(
         )
         (paths.results / f"{case}_table.md").write_text(text)
         report.dump_json(sums, paths.results / f"{case}_settings.json")
-        if figures is not None:
+        if figures is not None and len(study.settings) > 1:  # error against cost of settings
             figures.mkdir(parents=True, exist_ok=True)
             plots.figure(
                 sums,
@@ -277,7 +278,8 @@ def _add_member_commands(sub) -> None:
             p.add_argument(
                 "--figures",
                 default=str(REPO / "docs" / "figures"),
-                help="folder of the figure ensemble_<study>_<case>.png, or 'none'",
+                help="folder of the figure ensemble_<study>_<case>.png (a study of several "
+                "settings), or 'none'",
             )
         if name == "report":
             p.add_argument("--markdown", action="store_true", help="print the tables")

@@ -248,7 +248,8 @@ def figure(doc: dict, config: Path, results: Path, path: Path) -> None:
             cur = _curve(results, src, case)
             if cur is None:
                 continue
-            label = f"{src.study.name} {src.study.vars or ''}".strip()
+            fill = next(c["fill"] for c in doc["cases"] if c["case"] == case)[srcs.index(src)]
+            label = f"{src.study.name} (vars: {_vars(src.study.vars)}; fill {fill:.3f})"
             ax.plot(cur[:, 0], cur[:, 1], color=colour, lw=1.6, label=label)
             ax.fill_between(cur[:, 0], cur[:, 1] - cur[:, 2], cur[:, 1] + cur[:, 2],
                             color=colour, alpha=0.25, lw=0)  # fmt: skip

@@ -43,7 +43,7 @@ from ensemblekit.config import (  # noqa: E402
     Study,
     load_study,
 )
-from ensemblekit.member import command, read_result, sha256, summary  # noqa: E402
+from ensemblekit.member import case_setting, command, read_result, sha256, summary  # noqa: E402
 from ensemblekit.runner import (  # noqa: E402
     Log,
     Paths,
@@ -98,14 +98,16 @@ def cmd_run(a) -> int:
     paths = _paths(a, study)
     members = study.members(a.case)
     if a.dry_run:
+        frozen_by = {
+            c: resolve_frozen(study, c, a.frozen_root, a.binary, a.casedir)
+            for c in dict.fromkeys(m.case for m in members)
+        }
         for m in members:
             done = read_result(paths.resdir(m))
             state = "pending" if done is None else done["status"]
-            print(
-                f"{m.name:24s} {state:9s} steps_per_tc {m.setting.steps_per_tc:.4f} "
-                f"kn_seed {m.setting.kn_seed:g}"
-            )
-        frozen = resolve_frozen(study, members[0].case, a.frozen_root, a.binary, a.casedir)
+            steps_per_tc, kn_seed = case_setting(m, study, frozen_by[m.case])
+            print(f"{m.name:24s} {state:9s} steps_per_tc {steps_per_tc:.4f} kn_seed {kn_seed:g}")
+        frozen = frozen_by[members[0].case]
         print(
             "command of the first member:",
             " ".join(command(members[0], study, frozen, paths.rundir(members[0]), a.nice)),

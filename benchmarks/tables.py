@@ -204,7 +204,7 @@ def trend_markdown() -> str:
 
 def compare_markdown(a: str, b: str) -> str:
     """The comparison of two ensembles of one drum (ensemble.py compare A B)."""
-    path = REPO / "benchmarks" / "results" / "ensemble" / "compare" / f"{a}_vs_{b}.json"
+    path = compare.json_path(REPO / "benchmarks" / "results" / "ensemble", a, b)
     if not path.is_file():
         return f"(no comparison yet: benchmarks/ensemble.py compare {a} {b})"
     return compare.markdown(json.loads(path.read_text()))

@@ -73,8 +73,9 @@ def _estimate(row: dict, key: str) -> Estimate | None:
 
 
 def _finished(study: Study, setting: Setting, case: str | None, results: Path) -> list[dict]:
-    got = [read_result(results / study.name / m.name) for m in study.members(case)]
-    return [r for r, m in zip(got, study.members(case)) if r is not None and m.setting == setting]
+    """member.json of the study's finished members of `setting` (and `case`, None: all)."""
+    mine = [m for m in study.members(case) if m.setting == setting]
+    return [r for m in mine if (r := read_result(results / study.name / m.name)) is not None]
 
 
 def _fill(src: Source, case: str, results: Path) -> float:
@@ -243,12 +244,13 @@ def figure(doc: dict, config: Path, results: Path, path: Path) -> None:
     srcs = [parse_source(doc["A"], config), parse_source(doc["B"], config)]
     cases = [c["case"] for c in doc["cases"]]
     fig, axes = plt.subplots(1, len(cases), figsize=(5.2 * len(cases), 3.8), sharey=True)
-    for ax, case in zip(np.atleast_1d(axes), cases):
-        for src, colour in zip(srcs, ("#1f5fa8", "#d2691e")):
+    axes = np.atleast_1d(axes)
+    for ax, c in zip(axes, doc["cases"]):
+        case = c["case"]
+        for src, fill, colour in zip(srcs, c["fill"], ("#1f5fa8", "#d2691e")):
             cur = _curve(results, src, case)
             if cur is None:
                 continue
-            fill = next(c["fill"] for c in doc["cases"] if c["case"] == case)[srcs.index(src)]
             label = f"{src.study.name} (vars: {_vars(src.study.vars)}; fill {fill:.3f})"
             ax.plot(cur[:, 0], cur[:, 1], color=colour, lw=1.6, label=label)
             ax.fill_between(cur[:, 0], cur[:, 1] - cur[:, 2], cur[:, 1] + cur[:, 2],
@@ -256,18 +258,23 @@ def figure(doc: dict, config: Path, results: Path, path: Path) -> None:
         ax.set_title(f"{case}, {doc['D [mm]']:g} mm drum")
         ax.set_xlabel("revolutions")
         ax.grid(alpha=0.3)
-    np.atleast_1d(axes)[0].set_ylabel("segregation index S (mean ± SE)")
-    if np.atleast_1d(axes)[0].get_legend_handles_labels()[0]:
-        np.atleast_1d(axes)[0].legend(frameon=False, fontsize=8)
+    axes[0].set_ylabel("segregation index S (mean ± SE)")
+    if axes[0].get_legend_handles_labels()[0]:
+        axes[0].legend(frameon=False, fontsize=8)
     fig.tight_layout()
     path.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(path, dpi=130)
     plt.close(fig)
 
 
+def json_path(results: Path, spec_a: str, spec_b: str) -> Path:
+    """<results>/compare/<A>_vs_<B>.json (':' of STUDY:SETTING as '-')."""
+    return results / "compare" / f"{spec_a}_vs_{spec_b}.json".replace(":", "-")
+
+
 def run(spec_a: str, spec_b: str, config: Path, results: Path, fig: Path | None) -> dict:
     doc = build(spec_a, spec_b, config, results)
-    out = results / "compare" / f"{doc['A']}_vs_{doc['B']}.json".replace(":", "-")
+    out = json_path(results, doc["A"], doc["B"])
     out.parent.mkdir(parents=True, exist_ok=True)
     out.write_text(json.dumps(json_ready(doc), indent=1, ensure_ascii=False) + "\n")
     doc["json"] = str(out)

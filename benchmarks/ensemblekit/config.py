@@ -8,8 +8,6 @@ from pathlib import Path
 import tomllib
 from benchkit.casevars import case_float
 
-from .timestep import steps_per_contact_time
-
 REPO = Path(__file__).resolve().parents[2]
 DEFAULT_CONFIG = REPO / "benchmarks" / "ensemble_studies.toml"
 CASES = ("dry", "wet")
@@ -45,14 +43,6 @@ class Setting:
     @property
     def name(self) -> str:
         return f"f{self.fraction:g}_k{self.kn_factor:g}"
-
-    @property
-    def steps_per_tc(self) -> float:
-        return steps_per_contact_time(self.fraction, RESTITUTION)
-
-    @property
-    def kn_seed(self) -> float:
-        return KN_SEED * self.kn_factor
 
 
 @dataclass(frozen=True)

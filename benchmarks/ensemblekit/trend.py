@@ -321,9 +321,9 @@ def _unfittable(r: dict) -> str | None:
 def extrapolation(rows: list[dict], case: str) -> dict:
     """The verdict on S_ss(500 mm) of one case over the rows' scales (module docstring); rows
     that cannot enter the fit are left out and named with the reason."""
-    rs = [r for r in rows if r["case"] == case]
-    out = _verdict([r for r in rs if _unfittable(r) is None], case)
-    left = [f"{r['study']} ({r['D [mm]']:g} mm: {_unfittable(r)})" for r in rs if _unfittable(r)]
+    rs = [(r, _unfittable(r)) for r in rows if r["case"] == case]
+    out = _verdict([r for r, why in rs if why is None], case)
+    left = [f"{r['study']} ({r['D [mm]']:g} mm: {why})" for r, why in rs if why]
     if left:
         out["left out"] = left
         out["sentence"] += f"; left out: {', '.join(left)}"

@@ -41,8 +41,10 @@ valgrind --tool=callgrind (noise-free). Groups:
 
 Each group is a function of a module of benchkit/ (models: models, callgrind, tune; mpi: mpi,
 mpiwork; fulldrum: full, fullcg; fullmpi: fullmpi, fullmpiwork; fullpost; peer: lammps;
-commands; scaling; tts) that appends its rows; RUNNERS below maps the group names to them.
-Running a subset (--groups) keeps the other groups' rows of an existing results.json.
+commands; scaling; tts) that returns its rows and adds its raw data to results.json's `raw`;
+RUNNERS below maps the group names to them, and main() collects the rows in the order of
+GROUPS. Running a subset (--groups) keeps the other groups' rows of an existing results.json;
+tts is computed from the rows collected before it (kept or of this invocation), passed in.
 
 Results: <out>/results.csv, results.json, table.txt (default out = benchmarks/results);
 benchmark states are cached in <out>/state. `--quick` is a seconds-long smoke version (tiny
@@ -63,6 +65,7 @@ import sys
 import time
 from dataclasses import replace
 from pathlib import Path
+from typing import Callable, Sequence
 
 from benchkit import (  # noqa: E402
     commands,
@@ -78,6 +81,7 @@ from benchkit.config import QUICK, SEED_T, Config  # noqa: E402
 from benchkit.liggghts import REPO, liggghts_binary  # noqa: E402
 from benchkit.models import group_callgrind, group_models, group_tune  # noqa: E402
 from benchkit.mpi import group_mpi, group_mpiwork  # noqa: E402
+from benchkit.report import Row  # noqa: E402
 
 from studies.config import load_study  # noqa: E402
 from studies.paths import RESULTS as STUDY_RESULTS  # noqa: E402
@@ -100,51 +104,54 @@ GROUPS = (
 )
 
 
-def group_full(cfg: Config, cache: Path, work: Path, rows: list, raw: dict) -> None:
-    fulldrum.group(cfg, cache, work, rows, raw, cfg.full_from)
+def group_full(cfg: Config, cache: Path, work: Path, raw: dict) -> list[Row]:
+    return fulldrum.group(cfg, cache, work, raw, cfg.full_from)
 
 
-def group_fullcg(cfg: Config, cache: Path, work: Path, rows: list, raw: dict) -> None:
-    fulldrum.breakdown(cfg, cache, work, rows, raw, cfg.full_from)
+def group_fullcg(cfg: Config, cache: Path, work: Path, raw: dict) -> list[Row]:
+    return fulldrum.breakdown(cfg, cache, work, raw, cfg.full_from)
 
 
-def group_fullpost(cfg: Config, cache: Path, work: Path, rows: list, raw: dict) -> None:
-    fullpost.group(cfg, work / "fullpost", rows, raw, cfg.frames_from)
+def group_fullpost(cfg: Config, cache: Path, work: Path, raw: dict) -> list[Row]:
+    return fullpost.group(cfg, work / "fullpost", raw, cfg.frames_from)
 
 
-def group_commands(cfg: Config, cache: Path, work: Path, rows: list, raw: dict) -> None:
-    commands.group(cfg, cache, work / "commands", rows, raw)
+def group_commands(cfg: Config, cache: Path, work: Path, raw: dict) -> list[Row]:
+    return commands.group(cfg, cache, work / "commands", raw)
 
 
-def group_lammps(cfg: Config, cache: Path, work: Path, rows: list, raw: dict) -> None:
-    peer.group(cfg, cache, work, rows, raw, cfg.full_from)
+def group_lammps(cfg: Config, cache: Path, work: Path, raw: dict) -> list[Row]:
+    return peer.group(cfg, cache, work, raw, cfg.full_from)
 
 
-def group_fullmpi(cfg: Config, cache: Path, work: Path, rows: list, raw: dict) -> None:
-    fullmpi.speedup(cfg, cache, work, rows, raw, cfg.full_from)
+def group_fullmpi(cfg: Config, cache: Path, work: Path, raw: dict) -> list[Row]:
+    return fullmpi.speedup(cfg, cache, work, raw, cfg.full_from)
 
 
-def group_fullmpiwork(cfg: Config, cache: Path, work: Path, rows: list, raw: dict) -> None:
-    fullmpi.rank_work(cfg, cache, work, rows, raw, cfg.full_from)
+def group_fullmpiwork(cfg: Config, cache: Path, work: Path, raw: dict) -> list[Row]:
+    return fullmpi.rank_work(cfg, cache, work, raw, cfg.full_from)
 
 
-def group_scaling(cfg: Config, cache: Path, work: Path, rows: list, raw: dict) -> None:
+def group_scaling(cfg: Config, cache: Path, work: Path, raw: dict) -> list[Row]:
     """Paper estimate for more ranks, from the full-drum state and the measured 1-rank slice
-    (of this invocation or of the previous results.json in the same folder)."""
-    if fulldrum.skipped("scaling", cfg.full_from, rows):
-        return
+    (raw["full"]: of this invocation or of the previous results.json in the same folder)."""
+    if skip := fulldrum.skipped("scaling", cfg.full_from):
+        return skip
     state = fulldrum.case_state(cache, cfg.full_from)
     full = raw.get("full") or {}
     s1 = full.get("lsd_dry_np1") if isinstance(full, dict) else None
     t1 = s1["loop_min"] / s1["steps"] if s1 and s1.get("loop_min") else None
-    _paper_scaling(state, t1, tts.case_dt(steps_per_tc=fulldrum.MEASURED_STEPS_PER_TC), rows, raw)
+    dt_case = tts.case_dt(steps_per_tc=fulldrum.MEASURED_STEPS_PER_TC)
+    return _paper_scaling(state, t1, dt_case, raw)
 
 
-def group_tts(cfg: Config, cache: Path, work: Path, rows: list, raw: dict) -> None:
+def group_tts(cfg: Config, cache: Path, work: Path, raw: dict, earlier: Sequence[Row]) -> list[Row]:
     """Time to solution of a full case at the cases' default and at the setting the dtkn60
-    ensemble study chooses (no simulation: from the fullmpi and scaling rows kept in rows)."""
+    ensemble study chooses (no simulation): from the fullmpi and scaling rows among `earlier`,
+    the rows collected before this group (kept from the previous results.json or produced
+    earlier in this invocation)."""
     study = load_study("dtkn60")
-    rows += tts.result_rows(rows, STUDY_RESULTS / study.name, study)
+    return tts.result_rows(earlier, STUDY_RESULTS / study.name, study)
 
 
 # grids for the paper estimate: slabs along x, and x-z grids (never cut along the axis y)
@@ -167,7 +174,8 @@ PAPER_GRIDS = [
 BISECTION_RANKS = [16, 64, 128]
 
 
-def _paper_scaling(state: Path, t1: float | None, dt_case: float, rows: list, raw: dict) -> None:
+def _paper_scaling(state: Path, t1: float | None, dt_case: float, raw: dict) -> list[Row]:
+    rows: list[Row] = []
     x, r, box = scaling.read_state(state)
     # the paper's start (flat, small left / large right) and a mixed bed inclined by a dynamic
     # angle of repose of 30 deg (the rotating state)
@@ -209,6 +217,7 @@ def _paper_scaling(state: Path, t1: float | None, dt_case: float, rows: list, ra
                     + (f"360 s at cases' dt: {hours:.1f} h" if hours else "no 1-rank time"),
                 )
             )
+    return rows
 
 
 def machine() -> dict[str, object]:
@@ -230,21 +239,31 @@ def machine() -> dict[str, object]:
     }
 
 
-RUNNERS = {
-    "models": group_models,
-    "callgrind": group_callgrind,
-    "mpi": group_mpi,
-    "mpiwork": group_mpiwork,
-    "tune": group_tune,
-    "full": group_full,
-    "fullcg": group_fullcg,
-    "fullmpi": group_fullmpi,
-    "fullmpiwork": group_fullmpiwork,
-    "scaling": group_scaling,
-    "fullpost": group_fullpost,
-    "lammps": group_lammps,
-    "commands": group_commands,
-    "tts": group_tts,
+# A group runner: (settings, state cache, work folder, results.json's raw data to add to, the
+# rows collected before the group) -> the group's rows.
+Runner = Callable[[Config, Path, Path, dict, Sequence[Row]], list[Row]]
+
+
+def _measuring(group: Callable[[Config, Path, Path, dict], list[Row]]) -> Runner:
+    """The runner of a group that reads no other group's rows."""
+    return lambda cfg, cache, work, raw, earlier: group(cfg, cache, work, raw)
+
+
+RUNNERS: dict[str, Runner] = {
+    "models": _measuring(group_models),
+    "callgrind": _measuring(group_callgrind),
+    "mpi": _measuring(group_mpi),
+    "mpiwork": _measuring(group_mpiwork),
+    "tune": _measuring(group_tune),
+    "full": _measuring(group_full),
+    "fullcg": _measuring(group_fullcg),
+    "fullmpi": _measuring(group_fullmpi),
+    "fullmpiwork": _measuring(group_fullmpiwork),
+    "scaling": _measuring(group_scaling),
+    "fullpost": _measuring(group_fullpost),
+    "lammps": _measuring(group_lammps),
+    "commands": _measuring(group_commands),
+    "tts": group_tts,  # reads the fullmpi and scaling rows collected before it
 }
 
 
@@ -300,16 +319,17 @@ def _freeze_binary(work: Path) -> str:
     return hashlib.sha256(frozen.read_bytes()).hexdigest()
 
 
-def _keep_other_groups(previous: Path, groups: list[str], rows: list, raw: dict) -> None:
-    """A run of a subset of the groups keeps the other groups' rows and raw data of `previous`."""
+def _keep_other_groups(previous: Path, groups: list[str], raw: dict) -> list[Row]:
+    """A run of a subset of the groups keeps the other groups' rows (returned) and raw data
+    (into raw) of `previous`."""
     old = json.loads(previous.read_text())
-    rows += [r for r in old.get("rows", []) if r["group"] not in groups]
     for k, v in old.get("raw", {}).items():
         if k.split("/")[0] not in groups and k not in raw:
             raw[k] = v
     raw["invocations"] = [
         i for i in old.get("raw", {}).get("invocations", []) if set(i["groups"]) - set(groups)
     ]
+    return [r for r in old.get("rows", []) if r["group"] not in groups]
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -346,7 +366,6 @@ def main(argv: list[str] | None = None) -> int:
         if (work / g).exists():
             shutil.rmtree(work / g)
     binary_sha = _freeze_binary(work)
-    rows: list[dict] = []
     raw: dict[str, object] = {
         "machine": {**machine(), "binary_sha256": binary_sha},
         "config": cfg.__dict__,
@@ -356,14 +375,15 @@ def main(argv: list[str] | None = None) -> int:
         ),
     }
     previous = out / "results.json"
+    rows: list[Row] = []
     if args.groups and previous.exists():
-        _keep_other_groups(previous, groups, rows, raw)
+        rows += _keep_other_groups(previous, groups, raw)
     raw.setdefault("invocations", []).append(
         {"machine": raw["machine"], "groups": groups, "command": raw["command"]}
     )
     for g in [g for g in GROUPS if g in groups]:
         t0 = time.time()
-        RUNNERS[g](cfg, cache, work, rows, raw)
+        rows += RUNNERS[g](cfg, cache, work, raw, tuple(rows))
         raw[f"seconds/{g}"] = time.time() - t0
         report.write(out, rows, raw)  # keep partial results
     raw["machine"]["loadavg_end"] = os.getloadavg()

@@ -16,7 +16,9 @@ import time
 from pathlib import Path
 
 from . import report
+from .config import Config
 from .liggghts import REPO, mpi_env
+from .report import Row
 
 GROUP = "commands"
 SCENE = "fresh clone of HEAD"
@@ -42,8 +44,9 @@ def _timed(cmd: list[str], cwd: Path, log: Path, timeout: float) -> tuple[float,
     return seconds, proc.stdout
 
 
-def group(cfg, cache: Path, work: Path, rows: list, raw: dict) -> None:
+def group(cfg: Config, cache: Path, work: Path, raw: dict) -> list[Row]:
     work.mkdir(parents=True, exist_ok=True)
+    rows: list[Row] = []
     head = subprocess.run(
         ["git", "rev-parse", "--short", "HEAD"], cwd=REPO, capture_output=True, text=True
     ).stdout.strip()
@@ -81,3 +84,4 @@ def group(cfg, cache: Path, work: Path, rows: list, raw: dict) -> None:
         )
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
+    return rows

@@ -16,8 +16,10 @@ import sys
 from pathlib import Path
 
 from . import callgrind, report, states
+from .config import Config
 from .liggghts import SCENES
 from .measure import Variant, as_dict, interleave
+from .report import Row
 
 # dt of every full-drum measurement (full, fullcg, fullmpi, scaling): t_c / 16, kept fixed so
 # that the measured rows stay comparable when the cases' default changes
@@ -64,14 +66,14 @@ BUCKETS = (
 )
 
 
-def skipped(group: str, rundir: Path | None, rows: list) -> bool:
-    """No settled full case run given: say so (stderr and a result row) instead of guessing."""
+def skipped(group: str, rundir: Path | None) -> list[Row]:
+    """No settled full case run given: say so (stderr, and the one 'skipped' result row returned)
+    instead of guessing; [] when there is a run to measure."""
     if rundir is not None:
-        return False
+        return []
     msg = f"not run: needs --full-from RUN_FOLDER, a settled full case run ({CASE_COMMAND})"
     print(f"benchmarks: group {group} {msg}", file=sys.stderr)
-    rows.append(report.row(group, "full drum (case state)", "skipped", None, "", msg))
-    return True
+    return [report.row(group, "full drum (case state)", "skipped", None, "", msg)]
 
 
 def case_state(cache: Path, rundir: Path) -> Path:
@@ -150,10 +152,10 @@ def _variants(state: Path, mesh: Path, nsteps: int) -> list[Variant]:
     return out
 
 
-def group(cfg, cache: Path, work: Path, rows: list, raw: dict, rundir: Path | None) -> None:
+def group(cfg: Config, cache: Path, work: Path, raw: dict, rundir: Path | None) -> list[Row]:
     """Wall time per step (interleaved), µs per bead-step, 1 -> 2 rank speedup, fill + settle."""
-    if skipped("full", rundir, rows):
-        return
+    if skip := skipped("full", rundir):
+        return skip
     state = case_state(cache, rundir)
     mesh = states.drum_mesh(cache, 0.5)
     series = interleave(
@@ -161,6 +163,7 @@ def group(cfg, cache: Path, work: Path, rows: list, raw: dict, rundir: Path | No
     )
     raw["full"] = as_dict(series)
     raw["full/state"] = str(rundir)
+    rows: list[Row] = []
     per_step = {}
     for name, s in series.items():
         if not s.ok:
@@ -219,12 +222,14 @@ def group(cfg, cache: Path, work: Path, rows: list, raw: dict, rundir: Path | No
             f"fill {cost.get('fill', float('nan')):.3f}",
         )
     )
+    return rows
 
 
-def breakdown(cfg, cache: Path, work: Path, rows: list, raw: dict, rundir: Path | None) -> None:
+def breakdown(cfg: Config, cache: Path, work: Path, raw: dict, rundir: Path | None) -> list[Row]:
     """Callgrind instructions by function over a few rotating steps (1 rank), dry and wet."""
-    if skipped("fullcg", rundir, rows):
-        return
+    if skip := skipped("fullcg", rundir):
+        return skip
+    rows: list[Row] = []
     state = case_state(cache, rundir)
     mesh = states.drum_mesh(cache, 0.5)
     for v in _variants(state, mesh, cfg.full_cg_steps):
@@ -267,6 +272,7 @@ def breakdown(cfg, cache: Path, work: Path, rows: list, raw: dict, rundir: Path 
                     "inclusive instructions inside Verlet::run",
                 )
             )
+    return rows
 
 
 def bucket_shares(annotate: Path, total: int) -> list[tuple[str, float]]:

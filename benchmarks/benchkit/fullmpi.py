@@ -28,8 +28,10 @@ from pathlib import Path
 import numpy as np
 
 from . import callgrind, fulldrum, report, scaling, states
+from .config import Config
 from .liggghts import SCENES
-from .measure import Variant, as_dict, interleave, ratio
+from .measure import Series, Variant, as_dict, interleave, ratio
+from .report import Row
 
 SPEEDUP_GOAL = 1.85
 PARTS = ("Pair", "Neigh", "Comm", "Modify", "Other")
@@ -51,11 +53,11 @@ def _base(cache: Path, rundir: Path, wet: int, nsteps: int, np_: int) -> dict[st
     }
 
 
-def speedup(cfg, cache: Path, work: Path, rows: list, raw: dict, rundir: Path | None) -> None:
+def speedup(cfg: Config, cache: Path, work: Path, raw: dict, rundir: Path | None) -> list[Row]:
     """1 -> 2 ranks, dry and wet: paired speedups of interleaved runs, the timing breakdown, and
     two independent 1-rank runs at once."""
-    if fulldrum.skipped("fullmpi", rundir, rows):
-        return
+    if skip := fulldrum.skipped("fullmpi", rundir):
+        return skip
     variants = [
         Variant(
             f"lsd_{w}_{tag}",
@@ -69,8 +71,7 @@ def speedup(cfg, cache: Path, work: Path, rows: list, raw: dict, rundir: Path | 
     ]
     series = interleave(variants, cfg.fullmpi_reps, work / "fullmpi", desc="full drum 1/2 ranks")
     raw["fullmpi"] = as_dict(series)
-    for name, s in series.items():
-        _time_row(name, s, rows)
+    rows = [_time_row(name, s) for name, s in series.items()]
     for w in ("dry", "wet"):
         one = series[f"lsd_{w}_np1"]
         for two, label in (
@@ -102,47 +103,40 @@ def speedup(cfg, cache: Path, work: Path, rows: list, raw: dict, rundir: Path | 
                     f"{os.getloadavg()[0]:.1f}",
                 )
             )
+    return rows
 
 
 SCENE = "full drum (case state), primitive walls"
 
 
-def _time_row(name: str, s, rows: list) -> None:
+def _time_row(name: str, s: Series) -> Row:
     if not s.ok:
-        rows.append(
-            report.row(
-                "fullmpi", SCENE, f"{name} time per step", None, "s/step", f"failed: {s.error}"
-            )
+        return report.row(
+            "fullmpi", SCENE, f"{name} time per step", None, "s/step", f"failed: {s.error}"
         )
-        return
     parts = {k: statistics.median(p.get(k, 0.0) for p in s.parts) / s.steps for k in PARTS}
     busy = statistics.median(c / (s.np * w) for c, w in zip(s.cpu, s.wall))
-    rows.append(
-        report.row(
-            "fullmpi",
-            SCENE,
-            f"{name} time per step",
-            min(s.loop) / s.steps,
-            "s/step",
-            f"min of {len(s.loop)}, median {statistics.median(s.loop) / s.steps:.4g}; "
-            f"{s.steps} steps, {s.neigh_builds} neighbour builds, "
-            f"atoms max/ave {s.imbalance:.3f}; per step (median) "
-            + ", ".join(f"{k} {1e3 * v:.3g} ms" for k, v in parts.items() if v)
-            + ("" if name.endswith("twice") else f"; CPU / (ranks x wall) {busy:.2f}"),
-        )
+    return report.row(
+        "fullmpi",
+        SCENE,
+        f"{name} time per step",
+        min(s.loop) / s.steps,
+        "s/step",
+        f"min of {len(s.loop)}, median {statistics.median(s.loop) / s.steps:.4g}; "
+        f"{s.steps} steps, {s.neigh_builds} neighbour builds, "
+        f"atoms max/ave {s.imbalance:.3f}; per step (median) "
+        + ", ".join(f"{k} {1e3 * v:.3g} ms" for k, v in parts.items() if v)
+        + ("" if name.endswith("twice") else f"; CPU / (ranks x wall) {busy:.2f}"),
     )
 
 
-def rank_work(cfg, cache: Path, work: Path, rows: list, raw: dict, rundir: Path | None) -> None:
+def rank_work(cfg: Config, cache: Path, work: Path, raw: dict, rundir: Path | None) -> list[Row]:
     """Per-rank work (callgrind) on 1, 2, 4 ranks against the work model's prediction, with
     c_ghost fitted to the measured parallel overheads."""
-    if fulldrum.skipped("fullmpiwork", rundir, rows):
-        return
+    if skip := fulldrum.skipped("fullmpiwork", rundir):
+        return skip
     if not callgrind.available():
-        rows.append(
-            report.row("fullmpiwork", "-", "instructions", None, "", "valgrind not installed")
-        )
-        return
+        return [report.row("fullmpiwork", "-", "instructions", None, "", "valgrind not installed")]
     script = SCENES / "drum_run.in"
     one = callgrind.count_ranks(
         script, _base(cache, rundir, 0, cfg.full_cg_steps, 1), work / "fullmpiwork" / "np1", 1
@@ -173,7 +167,7 @@ def rank_work(cfg, cache: Path, work: Path, rows: list, raw: dict, rundir: Path 
         }
     c_fit, per_n = fitted_c_ghost(w1, counts, models)
     raw["fullmpiwork/c_ghost_fit"] = {"all": c_fit, **{f"np{n}": c for n, c in per_n.items()}}
-    rows.append(
+    rows = [
         report.row(
             "fullmpiwork",
             "full drum, work model",
@@ -184,9 +178,10 @@ def rank_work(cfg, cache: Path, work: Path, rows: list, raw: dict, rundir: Path 
             + ", ".join(f"{n} ranks ({c:.3g} alone)" for n, c in per_n.items())
             + f"; the scaling group uses {scaling.C_GHOST}",
         )
-    )
+    ]
     for n in cfg.fullmpi_cg_ranks:
-        _compare_rows(n, counts[n], models[n], w1, c_fit, rows)
+        rows += _compare_rows(n, counts[n], models[n], w1, c_fit)
+    return rows
 
 
 def fitted_c_ghost(w1: float, counts: dict, models: dict) -> tuple[float, dict[int, float]]:
@@ -208,7 +203,8 @@ def _nghost(log: Path) -> str:
     return f"{float(m[-1][0]):.0f} max, {float(m[-1][1]):.0f} min" if m else "n/a"
 
 
-def _compare_rows(n: int, c: dict, m: scaling.RankWork, w1: float, cg: float, rows: list) -> None:
+def _compare_rows(n: int, c: dict, m: scaling.RankWork, w1: float, cg: float) -> list[Row]:
+    rows: list[Row] = []
     scene = f"full drum, {n} ranks"
     work = np.array([rk["work"] for rk in c["ranks"]])
     pred = m.cost * (1.0 + cg * m.ghosts / m.local) * (w1 / m.total_cost)
@@ -250,3 +246,4 @@ def _compare_rows(n: int, c: dict, m: scaling.RankWork, w1: float, cg: float, ro
                 f"{m.ghosts.min():.0f} min, LIGGGHTS {c['nghost_liggghts']}",
             )
         )
+    return rows

@@ -29,6 +29,8 @@ from pathlib import Path
 from studies.casevars import case_default, case_float
 
 from . import report
+from .config import Config
+from .report import Row
 
 SLICE_COMMAND = "benchmarks/full_slice.sh runs/full_settle runs/full_slice"
 
@@ -45,17 +47,17 @@ def full_schedule() -> tuple[int, int]:
     return n_out + 1, len(pairs)
 
 
-def skipped(frames: Path | None, rows: list) -> bool:
-    """No real full-drum frames: say so (stderr and a result row)."""
+def skipped(frames: Path | None) -> list[Row]:
+    """No real full-drum frames: say so (stderr, and the one 'skipped' result row returned);
+    [] when there are frames to measure."""
     if frames is not None and any(frames.glob("particles_*")) and any(frames.glob("pairs_*")):
-        return False
+        return []
     msg = (
         f"not run: needs --frames-from FOLDER with particle and pair dumps of the full drum "
         f"({SLICE_COMMAND})"
     )
     print(f"benchmarks: group fullpost {msg}", file=sys.stderr)
-    rows.append(report.row("fullpost", "full drum frames", "drumpost", None, "", msg))
-    return True
+    return [report.row("fullpost", "full drum frames", "drumpost", None, "", msg)]
 
 
 def _timed(fn):
@@ -133,10 +135,10 @@ def _linearity(ts: list[float]) -> str:
     )
 
 
-def group(cfg, work: Path, rows: list, raw: dict, frames: Path | None) -> None:
+def group(cfg: Config, work: Path, raw: dict, frames: Path | None) -> list[Row]:
     """Per-frame drumpost cost on real full-drum frames, a full run's total, disk per case."""
-    if skipped(frames, rows):
-        return
+    if skip := skipped(frames):
+        return skip
     work.mkdir(parents=True, exist_ok=True)
     n_p, n_q = full_schedule()
     pf = _per_frame(frames)
@@ -145,6 +147,7 @@ def group(cfg, work: Path, rows: list, raw: dict, frames: Path | None) -> None:
     tp = [f["cpu"] for f in pf["particles"]]
     tq = [f["cpu"] for f in pf["pairs"]]
     scene = "full drum frames (slice)"
+    rows: list[Row] = []
     rows.append(
         report.row(
             "fullpost",
@@ -177,13 +180,12 @@ def group(cfg, work: Path, rows: list, raw: dict, frames: Path | None) -> None:
             "network stats; target <= 60 s",
         )
     )
-    _commands(frames, work, rows, raw, len(tp), n_p, statistics.median(tp))
-    _disk(pf, frames, rows, raw, n_p, n_q)
+    rows += _commands(frames, work, raw, len(tp), n_p, statistics.median(tp))
+    rows += _disk(pf, frames, raw, n_p, n_q)
+    return rows
 
 
-def _commands(
-    frames: Path, work: Path, rows: list, raw: dict, n_slice: int, n_p: int, tp: float
-) -> None:
+def _commands(frames: Path, work: Path, raw: dict, n_slice: int, n_p: int, tp: float) -> list[Row]:
     parts = sorted(frames.glob("particles_*"))
     pairs = sorted(frames.glob("pairs_*"))
     cmds = {
@@ -209,6 +211,7 @@ def _commands(
         "report": ["report", str(frames), "-o", str(work / "report"), "--force", "--no-progress"],
     }
     runs = [("segregation", 1), ("segregation", 2), ("forces", 1), ("report", 1)]
+    rows: list[Row] = []
     for name, jobs in runs:
         wall, cpu = _cli(cmds[name], work, jobs)
         key = f"{name}, {jobs} process{'es' if jobs > 1 else ''}"
@@ -235,9 +238,10 @@ def _commands(
             f"slice report + {n_p - n_slice} more frames x read + S",
         )
     )
+    return rows
 
 
-def _disk(pf: dict, frames: Path, rows: list, raw: dict, n_p: int, n_q: int) -> None:
+def _disk(pf: dict, frames: Path, raw: dict, n_p: int, n_q: int) -> list[Row]:
     gp = statistics.mean(f["bytes"] for f in pf["particles"])
     gq = statistics.mean(f["bytes"] for f in pf["pairs"])
     txt_p = _text_bytes(frames / pf["particles"][0]["file"])
@@ -251,6 +255,7 @@ def _disk(pf: dict, frames: Path, rows: list, raw: dict, n_p: int, n_q: int) -> 
         "pair_frames": n_q,
     }
     scene = "full case (6 rev)"
+    rows: list[Row] = []
     rows.append(
         report.row(
             "fullpost",
@@ -292,3 +297,4 @@ def _disk(pf: dict, frames: Path, rows: list, raw: dict, n_p: int, n_q: int) -> 
             f"{n_p} x (particle + pair frame)",
         )
     )
+    return rows

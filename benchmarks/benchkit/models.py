@@ -10,6 +10,7 @@ from . import callgrind, report, states
 from .config import Config
 from .liggghts import SCENES
 from .measure import Variant, as_dict, interleave, ratio
+from .report import Row
 
 # contact-model variants: (name, model, wet, dry walls). Stock easo segfaults on walls in
 # LIGGGHTS 3.8.0, so its walls are dry, and liquid_bridge is compared with it on dry walls too.
@@ -51,7 +52,8 @@ def scenes(cfg: Config, cache: Path, which: str) -> dict[str, tuple[Path, dict[s
     return out
 
 
-def group_models(cfg: Config, cache: Path, work: Path, rows: list, raw: dict) -> None:
+def group_models(cfg: Config, cache: Path, work: Path, raw: dict) -> list[Row]:
+    rows: list[Row] = []
     for scene, (script, base) in scenes(cfg, cache, "both").items():
         variants = [
             Variant(n, script, {**base, "model": m, "wet": w, "drywalls": dw})
@@ -101,14 +103,13 @@ def group_models(cfg: Config, cache: Path, work: Path, rows: list, raw: dict) ->
                     )
                 )
             raw[f"models/{scene}/{num}:{den}"] = r
+    return rows
 
 
-def group_callgrind(cfg: Config, cache: Path, work: Path, rows: list, raw: dict) -> None:
+def group_callgrind(cfg: Config, cache: Path, work: Path, raw: dict) -> list[Row]:
     if not callgrind.available():
-        rows.append(
-            report.row("callgrind", "-", "instructions", None, "", "valgrind not installed")
-        )
-        return
+        return [report.row("callgrind", "-", "instructions", None, "", "valgrind not installed")]
+    rows: list[Row] = []
     steps = {"bed": cfg.cg_bed_steps, "demo": cfg.cg_demo_steps}
     for scene, (script, base) in scenes(cfg, cache, "both").items():
         counts: dict[str, dict] = {}
@@ -162,16 +163,16 @@ def group_callgrind(cfg: Config, cache: Path, work: Path, rows: list, raw: dict)
                 )
         raw[f"callgrind/{scene}"] = counts
         if scene == "demo":
-            _callgrind_tune(
+            rows += _callgrind_tune(
                 script,
                 {**base, "model": "lsd", "wet": 0, "nsteps": 5 * steps[scene]},
                 work / "callgrind" / "tune",
-                rows,
                 raw,
             )
+    return rows
 
 
-def _callgrind_tune(script: Path, base: dict, work: Path, rows: list, raw: dict) -> None:
+def _callgrind_tune(script: Path, base: dict, work: Path, raw: dict) -> list[Row]:
     """Instructions per step of the neighbour settings on the rotating demo drum (lsd dry);
     enough steps for several list builds (the demo rebuilds every ~100 steps)."""
     opts = {
@@ -183,21 +184,21 @@ def _callgrind_tune(script: Path, base: dict, work: Path, rows: list, raw: dict)
     counts = {k: callgrind.count(script, {**base, **v}, work / k) for k, v in opts.items()}
     raw["callgrind/tune"] = counts
     ref = counts["skin_0.5mm"]["ir_per_step"]
-    for k, c in counts.items():
-        rows.append(
-            report.row(
-                "callgrind",
-                "demo",
-                f"tune {k} / skin_0.5mm",
-                c["ir_per_step"] / ref,
-                "x",
-                f"{c['ir_per_step']:.4g} Ir/step, "
-                f"{c['neigh_builds']} builds in {c['steps']} steps, {c['neighbors']} pairs",
-            )
+    return [
+        report.row(
+            "callgrind",
+            "demo",
+            f"tune {k} / skin_0.5mm",
+            c["ir_per_step"] / ref,
+            "x",
+            f"{c['ir_per_step']:.4g} Ir/step, "
+            f"{c['neigh_builds']} builds in {c['steps']} steps, {c['neighbors']} pairs",
         )
+        for k, c in counts.items()
+    ]
 
 
-def group_tune(cfg: Config, cache: Path, work: Path, rows: list, raw: dict) -> None:
+def group_tune(cfg: Config, cache: Path, work: Path, raw: dict) -> list[Row]:
     sc = scenes(cfg, cache, "both")
     scene = "demo" if "demo" in sc else "bed"
     script, base = sc[scene]
@@ -214,6 +215,7 @@ def group_tune(cfg: Config, cache: Path, work: Path, rows: list, raw: dict) -> N
     variants = [Variant(k, script, {**b, **v}) for k, v in options.items()]
     series = interleave(variants, cfg.tune_reps, work / "tune" / scene, desc=f"tune {scene}")
     raw[f"tune/{scene}"] = as_dict(series)
+    rows: list[Row] = []
     for name in options:
         s = series[name]
         if not s.ok:
@@ -233,3 +235,4 @@ def group_tune(cfg: Config, cache: Path, work: Path, rows: list, raw: dict) -> N
                 f"neigh {sm['parts_median'].get('Neigh', 0):.3g} s",
             )
         )
+    return rows

@@ -10,6 +10,7 @@ from . import callgrind, report, scaling
 from .config import Config
 from .measure import Variant, as_dict, interleave, ratio
 from .models import scenes
+from .report import Row
 
 
 def _shifted_state(base: dict, cache: Path) -> tuple[Path, float]:
@@ -19,7 +20,8 @@ def _shifted_state(base: dict, cache: Path) -> tuple[Path, float]:
     return shifted, scaling.shifted_box_state(Path(str(base["state"])), shifted)
 
 
-def group_mpi(cfg: Config, cache: Path, work: Path, rows: list, raw: dict) -> None:
+def group_mpi(cfg: Config, cache: Path, work: Path, raw: dict) -> list[Row]:
+    rows: list[Row] = []
     sc = scenes(cfg, cache, "both")
     for scene, (script, base) in sc.items():
         nsteps = cfg.mpi_steps_demo if scene == "demo" else cfg.mpi_steps_bed
@@ -76,12 +78,13 @@ def group_mpi(cfg: Config, cache: Path, work: Path, rows: list, raw: dict) -> No
                     )
                 )
             raw[f"mpi/{scene}/np1:{two}"] = r
+    return rows
 
 
-def group_mpiwork(cfg: Config, cache: Path, work: Path, rows: list, raw: dict) -> None:
+def group_mpiwork(cfg: Config, cache: Path, work: Path, raw: dict) -> list[Row]:
     if not callgrind.available():
-        rows.append(report.row("mpiwork", "-", "instructions", None, "", "valgrind not installed"))
-        return
+        return [report.row("mpiwork", "-", "instructions", None, "", "valgrind not installed")]
+    rows: list[Row] = []
     steps = {"bed": cfg.cg_bed_steps, "demo": cfg.cg_demo_steps}
     for scene, (script, base) in scenes(cfg, cache, "both").items():
         grid = "* 1 1" if scene == "demo" else "2 1 1"
@@ -144,3 +147,4 @@ def group_mpiwork(cfg: Config, cache: Path, work: Path, rows: list, raw: dict) -
                     where,
                 )
             )
+    return rows

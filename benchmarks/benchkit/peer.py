@@ -23,8 +23,10 @@ import numpy as np
 from drumpost.atomic import write_text_atomic
 
 from . import callgrind, fulldrum, report
+from .config import Config
 from .liggghts import run_scene
-from .measure import Variant, as_dict, interleave
+from .measure import Series, Variant, as_dict, interleave
+from .report import Row
 
 SCENES = Path(__file__).resolve().parents[1] / "scenes"
 PEER_SCENE = SCENES / "lammps_drum.in"
@@ -123,14 +125,13 @@ def _variants(
     ]
 
 
-def group(cfg, cache: Path, work: Path, rows: list, raw: dict, rundir: Path | None) -> None:
+def group(cfg: Config, cache: Path, work: Path, raw: dict, rundir: Path | None) -> list[Row]:
     lmp = lammps_binary()
     if lmp is None:
         msg = "not run: LAMMPS not installed (Debian package lammps; make deps installs it)"
-        rows.append(report.row(GROUP, SCENE, "skipped", None, "", msg))
-        return
-    if fulldrum.skipped(GROUP, rundir, rows):
-        return
+        return [report.row(GROUP, SCENE, "skipped", None, "", msg)]
+    if skip := fulldrum.skipped(GROUP, rundir):
+        return skip
     state = fulldrum.case_state(cache, rundir)
     peer_state = cache / f"{state.stem}_lammps.data"
     if not peer_state.exists():
@@ -138,7 +139,7 @@ def group(cfg, cache: Path, work: Path, rows: list, raw: dict, rundir: Path | No
     variants = _variants(state, peer_state, cfg.full_steps, lmp, work / GROUP)
     series = interleave(variants, cfg.full_reps, work / GROUP, desc="pack vs LAMMPS")
     raw[f"{GROUP}/wall"] = as_dict(series)
-    _wall_rows(series, rows)
+    rows = _wall_rows(series)
     counts = {}
     for v in variants:
         c = callgrind.count(
@@ -159,9 +160,11 @@ def group(cfg, cache: Path, work: Path, rows: list, raw: dict, rundir: Path | No
             )
         )
     raw[f"{GROUP}/callgrind"] = counts
+    return rows
 
 
-def _wall_rows(series: dict, rows: list) -> None:
+def _wall_rows(series: dict[str, Series]) -> list[Row]:
+    rows: list[Row] = []
     ref = series.get("pack lsd")
     for name, s in series.items():
         if not s.ok:
@@ -194,3 +197,4 @@ def _wall_rows(series: dict, rows: list) -> None:
                     "min/min of interleaved runs",
                 )
             )
+    return rows

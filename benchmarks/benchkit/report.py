@@ -7,16 +7,17 @@ import io
 import json
 import math
 from pathlib import Path
-from typing import Iterable, Mapping
+from typing import Iterable, Mapping, Sequence
 
 from studies.paths import portable
 
 COLUMNS = ["group", "scene", "quantity", "value", "unit", "detail"]
+Row = dict[str, object]  # one result row: the COLUMNS' values
 
 
 def row(
     group: str, scene: str, quantity: str, value: float | None, unit: str = "", detail: str = ""
-) -> dict[str, object]:
+) -> Row:
     return {
         "group": group,
         "scene": scene,
@@ -67,7 +68,7 @@ def table(rows: Iterable[Mapping[str, object]]) -> str:
     return "\n".join(out)
 
 
-def write(out_dir: Path, rows: list[dict[str, object]], raw: Mapping[str, object]) -> None:
+def write(out_dir: Path, rows: Sequence[Row], raw: Mapping[str, object]) -> None:
     """results.csv, results.json and table.txt; the repository's paths in them relative to it
     (studies.paths.portable), so the committed results name no folder of the machine."""
     out_dir.mkdir(parents=True, exist_ok=True)

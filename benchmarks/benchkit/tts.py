@@ -137,7 +137,7 @@ def _steps_per_tc(fraction: float) -> float:
     return steps_per_contact_time(fraction, RESTITUTION)
 
 
-def result_rows(rows: Sequence[Mapping], ensemble: Path, study: Study) -> list[dict]:
+def result_rows(rows: Sequence[Mapping], ensemble: Path, study: Study) -> list[report.Row]:
     """results.json rows (group `tts`): the setting the ensemble study chooses, its steps per
     case and hours on 16 and 64 cores, next to the cases' default."""
     c = choose(ensemble, study)

@@ -100,3 +100,48 @@ def test_full_drum_groups_without_a_settled_run_say_so(tmp_path: Path) -> None:
     rows = json.loads((tmp_path / "results.json").read_text())["rows"]
     assert sorted(r["group"] for r in rows) == sorted(groups.split(","))
     assert all(r["quantity"] == "skipped" and r["value"] is None for r in rows)
+
+
+def _tts_run(out: Path, results: dict) -> list[dict]:
+    """`run.py --groups tts` on `results` as out/results.json: the rows it writes."""
+    (out / "results.json").write_text(json.dumps(results))
+    proc = subprocess.run(
+        [sys.executable, str(RUN), "--groups", "tts", "--out", str(out)],
+        cwd=REPO,
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    return json.loads((out / "results.json").read_text())["rows"]
+
+
+def test_a_subset_run_keeps_the_other_rows_and_tts_reads_the_kept_ones(tmp_path: Path) -> None:
+    """--groups tts runs nothing: the other groups' rows of results.json are kept as they were,
+    and the tts hours follow the kept 1-rank time per step (hours = steps x t_step / speed):
+    twice the dry step time, twice the dry hours, the wet ones unchanged."""
+    committed = json.loads((REPO / "benchmarks" / "results" / "results.json").read_text())
+    before = _tts_run(tmp_path, committed)
+    kept = [r for r in committed["rows"] if r["group"] != "tts"]
+    assert [r for r in before if r["group"] != "tts"] == kept
+    slower = json.loads(json.dumps(committed))
+    (t1,) = [
+        r
+        for r in slower["rows"]
+        if (r["group"], r["quantity"]) == ("fullmpi", "lsd_dry_np1 time per step")
+    ]
+    t1["value"] *= 2.0
+    after = _tts_run(tmp_path, slower)
+
+    def hours(rows: list[dict]) -> dict[tuple[str, str], float]:
+        return {
+            (r["scene"], r["quantity"]): r["value"]
+            for r in rows
+            if r["group"] == "tts" and " hours on " in r["quantity"]
+        }
+
+    h0, h1 = hours(before), hours(after)
+    assert h0 and h0.keys() == h1.keys()
+    for key, h in h0.items():
+        want = 2.0 * h if key[1].startswith("dry") else h
+        assert h1[key] == pytest.approx(want, rel=1e-12), key

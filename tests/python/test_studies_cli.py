@@ -48,15 +48,46 @@ def test_an_unknown_study_is_one_error_line(capsys):
     assert len(err) == 1 and err[0].startswith("studies status: error: study 'no_such_study'")
 
 
-def test_the_old_script_exits_2_naming_the_new_command():
+# the subcommands of the former benchmarks/ensemble.py (its docstring before the move, c0df52e)
+OLD_SUBCOMMANDS = ("run", "status", "report", "findings", "trend", "compare", "freeze")
+
+
+@pytest.mark.parametrize("sub", OLD_SUBCOMMANDS)
+def test_the_old_script_exits_2_naming_the_new_command(sub: str):
+    argv = [sub, "dtkn60", "--case", "dry"]
     proc = subprocess.run(
-        [sys.executable, str(REPO / "benchmarks" / "ensemble.py"), "run", "dtkn60"],
+        [sys.executable, str(REPO / "benchmarks" / "ensemble.py"), *argv],
         capture_output=True,
         text=True,
     )
     assert proc.returncode == 2 and proc.stdout == ""
     lines = proc.stderr.strip().splitlines()
-    assert len(lines) == 1 and "`studies run" in lines[0]
+    assert len(lines) == 1 and f"`studies {sub} dtkn60 --case dry`" in lines[0]
+    assert sub in [c.NAME for c in COMMANDS]  # the command it names exists
+
+
+def test_the_old_script_without_a_subcommand_names_the_new_help():
+    proc = subprocess.run(
+        [sys.executable, str(REPO / "benchmarks" / "ensemble.py")], capture_output=True, text=True
+    )
+    assert proc.returncode == 2 and proc.stderr.count("\n") == 1
+    assert "`studies --help`" in proc.stderr
+
+
+@pytest.mark.parametrize(
+    ("old", "new"),
+    [("ensemblekit.runner", "studies.<module>"), ("benchkit.casevars", "studies.casevars")],
+)
+def test_the_old_modules_fail_to_import_naming_the_new_one(old: str, new: str):
+    proc = subprocess.run(
+        [sys.executable, "-c", f"import {old}"],
+        cwd=REPO / "benchmarks",
+        capture_output=True,
+        text=True,
+    )
+    assert proc.returncode != 0
+    last = proc.stderr.strip().splitlines()[-1]
+    assert last.startswith("ImportError: ") and f"import {new}" in last
 
 
 def _python_files() -> list[Path]:

@@ -545,9 +545,9 @@ def test_vtk_on_a_build_with_vtk_writes_the_particle_vtu(tmp_path, liggghts_buil
 # ------------------------------------------------------------------ job chain (local loop)
 def test_chain_killed_and_restarted_finishes_like_one_run(tmp_path, tmp_path_factory):
     """cases/drum_chain.sh killed (its whole process group, SIGKILL) after the first rotation
-    checkpoint and started again continues the run to its end, with the dumps of an
-    uninterrupted run; started once more on the finished run it stops at once, changing
-    nothing."""
+    checkpoint and started again resumes from the newest complete checkpoint the killed chain
+    left and continues the run to its end, with the dumps of an uninterrupted run; started once
+    more on the finished run it stops at once, changing nothing."""
     rundir_a = _uninterrupted("drum_dry", tmp_path_factory)
     rundir = tmp_path / "run"
     chain = [
@@ -574,9 +574,13 @@ def test_chain_killed_and_restarted_finishes_like_one_run(tmp_path, tmp_path_fac
     os.killpg(proc.pid, signal.SIGKILL)
     proc.wait()
     assert "finished" not in (rundir / "checkpoints.txt").read_text()
+    step, ckpt = _resume_point(rundir)
+    assert step > 0  # killed after the first rotation checkpoint
     done = subprocess.run(chain, cwd=tmp_path, env=env, capture_output=True, text=True, timeout=900)
     assert done.returncode == 0, done.stdout[-2000:]
     assert "segment 1 (resumable)" in done.stdout and "is finished" in done.stdout
+    resumed = re.findall(r"^drum: resumed at step (\d+) of \d+ from (\S+)", done.stdout, re.M)
+    assert [(int(n), Path(f).name) for n, f in resumed] == [(step, ckpt)], done.stdout[-2000:]
     out_a, out_b = _outputs(rundir_a), _outputs(rundir)
     assert sorted(out_a) == sorted(out_b)
     assert [n for n in out_a if out_a[n] != out_b[n]] == []

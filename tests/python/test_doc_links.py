@@ -1,6 +1,7 @@
-"""The reference docs' relative links lead somewhere: every `[text](path)` of README.md,
-benchmarks/README.md, studies/README.md, docs/*.md and the committed findings summaries
-(studies/results/<study>/findings_<setting>/summary.md) names a file of the repository, and
+"""The reference docs' relative links lead somewhere: every `[text](path)` of every committed
+Markdown file (README.md, benchmarks/README.md, studies/README.md, docs/*.md, the findings
+summaries studies/results/<study>/findings_<setting>/summary.md, ...) names a file of the
+repository, and
 every `#anchor` into a Markdown file names one of its headings (GitHub's slug: lower case,
 punctuation dropped, spaces to hyphens). A figure or result a page shows must be committed
 with it."""
@@ -14,13 +15,7 @@ from pathlib import Path
 import pytest
 
 REPO = Path(__file__).resolve().parents[2]
-PAGES = [
-    REPO / "README.md",
-    REPO / "benchmarks" / "README.md",
-    REPO / "studies" / "README.md",
-    *sorted((REPO / "docs").glob("*.md")),
-    *sorted((REPO / "studies" / "results").glob("*/findings_*/summary.md")),
-]
+LOCAL = {"runs", "build", ".venv"}  # git-ignored folders of a working copy
 LINK = re.compile(r"\]\(([^)\s]+)\)")
 EXTERNAL = re.compile(r"^[a-z][a-z0-9+.-]*:")
 
@@ -43,6 +38,18 @@ def tracked() -> set[Path] | None:
     if out.returncode != 0:
         return None
     return {(REPO / f).resolve() for f in out.stdout.split("\0") if f}
+
+
+def pages() -> list[Path]:
+    """Every committed Markdown file (outside a git checkout: every one on disk but in the
+    working copy's local folders)."""
+    files = tracked()
+    if files is None:
+        files = {p for p in REPO.rglob("*.md") if not LOCAL & set(p.relative_to(REPO).parts)}
+    return sorted(p for p in files if p.suffix == ".md")
+
+
+PAGES = pages()
 
 
 def exists(path: Path, files: set[Path] | None) -> bool:

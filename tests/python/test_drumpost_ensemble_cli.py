@@ -51,8 +51,9 @@ def test_validate_ensembles_resolve_wet_below_dry_and_write_plateaus(tmp_path: P
     assert "resolved: S_wet < S_dry" in out and "member pairs" in out
     res = json.loads(js.read_text())
     pl = {p["label"]: p for p in res["plateaus"]}
-    assert pl["dry"]["kind"] == "ensemble" and pl["dry"]["members"] == 3
-    assert pl["wet"]["ci95_low"] < 0.213 < pl["wet"]["ci95_high"]  # the constructed plateau
+    for label, plateau in (("dry", DRY[-1][1]), ("wet", WET[-1][1])):  # constructed plateaus
+        assert pl[label]["kind"] == "ensemble" and pl[label]["members"] == 3
+        assert pl[label]["ci95_low"] < plateau < pl[label]["ci95_high"], pl[label]
     checks = {(c["check"], c["run"]): c["result"] for c in res["checks"]}
     assert checks[("wet < dry", "dry vs wet")] == "pass"
 

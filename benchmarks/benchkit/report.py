@@ -70,7 +70,8 @@ def table(rows: Iterable[Mapping[str, object]]) -> str:
 
 def write(out_dir: Path, rows: Sequence[Row], raw: Mapping[str, object]) -> None:
     """results.csv, results.json and table.txt; the repository's paths in them relative to it
-    (studies.paths.portable), so the committed results name no folder of the machine."""
+    (studies.paths.portable), other folders of the machine by their last name only, so the
+    committed results name no folder of the machine."""
     out_dir.mkdir(parents=True, exist_ok=True)
     buf = io.StringIO()
     w = csv.DictWriter(buf, fieldnames=COLUMNS)

@@ -142,9 +142,26 @@ def test_results_name_paths_relative_to_the_repository_and_the_frozen_root(tmp_p
     assert portable("-var") == "-var"
 
 
+def test_results_name_other_folders_of_the_machine_by_their_last_name_only():
+    out = "<outside-repo>"
+    assert portable(f"run.py --out /tmp/bench_mpi --full-from {REPO}/runs/x") == (
+        f"run.py --out {out}/bench_mpi --full-from runs/x"
+    )
+    assert portable('"binary": "/work/wt-out/benchmarks/results/work/liggghts"') == (
+        f'"binary": "{out}/liggghts"'
+    )
+    assert portable(f'"cwd": "{REPO}"') == '"cwd": "."'
+    # units and ratios are not paths
+    assert portable("instr/bead-step, s/step, 1/s") == "instr/bead-step, s/step, 1/s"
+
+
 def test_committed_results_name_no_folder_of_the_machine_that_made_them():
-    machine = re.compile(r"/work/|/tmp/|/home/")
-    files = [p for p in (REPO / "studies" / "results").rglob("*") if p.suffix in (".json", ".md")]
+    machine = re.compile(r"(?<![\w.-])/(?:work|tmp|home|root)/")
+    tracked = subprocess.run(
+        ["git", "ls-files", "studies/results", "benchmarks/results"],
+        cwd=REPO, capture_output=True, text=True, check=True,
+    ).stdout.split()  # fmt: skip
+    files = [REPO / p for p in tracked if Path(p).suffix in (".json", ".md", ".csv", ".txt")]
     assert files
     assert [p for p in files if machine.search(p.read_text(encoding="utf-8"))] == []
 

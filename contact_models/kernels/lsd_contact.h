@@ -32,8 +32,13 @@ constexpr int kTangentialGammaNSlot = 5;
 constexpr int kTangentialSlots = 6;
 // positions inside the rolling block
 constexpr int kRollingTwistSlot = 3;
+constexpr int kRollingUnusedSlot = 4;
 constexpr int kRollingReffSlot = 5;  // then sqrt(J), 1/R*^2
 constexpr int kRollingSlots = 8;
+// the values of each block that change while the contact lasts come first: xi and the stamp,
+// theta_r and theta_tw; the others (gammas, rolling constants) are written when it forms only
+constexpr int kTangentialStepSlots = 4;
+constexpr int kRollingStepSlots = 4;
 
 // Normal element: F_n [N] (repulsive positive) with the contact's gamma_n, kept from its
 // formation (continues) or computed now from m* [kg].

@@ -27,9 +27,10 @@ struct ContactLanes {
   double d[3][W], rsq[W], radi[W], radj[W], mi[W], mj[W];
   double vi[3][W], vj[3][W], wi[3][W], wj[3][W];
   double tin[kTangentialSlots][W], rin[kRollingSlots][W];
-  // out: the history blocks as written (rolling slot 4 is not written), force and torque on i
-  // and on j [N], [N m]
-  double tout[kTangentialSlots][W], rout[kRollingSlots][W];
+  // out: the history blocks as written (the rolling block's unused slot is not read or
+  // written), whether the contact formed at this step (1.0; else 0.0: the blocks' constants are
+  // the values read), force and torque on i and on j [N], [N m]
+  double tout[kTangentialSlots][W], rout[kRollingSlots][W], fresh[W];
   double Fi[3][W], Fj[3][W], Ti[3][W], Tj[3][W];
   // out with kSplit (a cohesion element acts between the normal and the tangential one): Fi, Fj
   // hold the normal element's force only; the tangential force on i, the unit normal, v_n [m/s]
@@ -77,6 +78,7 @@ WETDEM_HOT_INLINE void contact_lanes(const NormalLSD &normal, const TangentialLS
     for (int s = 0; s < kTangentialSlots; ++s) tin[s] = b.tin[s][l];
     for (int s = 0; s < kRollingSlots; ++s) rin[s] = rout[s] = b.rin[s][l];
     const bool continues = contact_continues(tin[kTangentialStampSlot], now);
+    b.fresh[l] = continues ? 0.0 : 1.0;
     const NormalStep ns =
         normal_step(mn, continues, tin[kTangentialGammaNSlot], meff, k.deltan, k.vn);
     tout[kTangentialGammaNSlot] = ns.gamman;

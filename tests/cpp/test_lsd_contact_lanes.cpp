@@ -165,6 +165,39 @@ TEST(LsdContactLanes, ANewContactStartsFromRelaxedSpringsAndStampsTheStep)
   EXPECT_DOUBLE_EQ(b.rout[lsd::kRollingReffSlot][3], p.radi * p.radj / (p.radi + p.radj));
 }
 
+// The pack's loop writes a block's constants (gamma_t, gamma_n, R*, sqrt(J), 1/R*^2) back only
+// for a contact the lanes mark fresh; that is exact only if a continuing contact leaves them as
+// they were read, and a contact is marked fresh exactly when its stamp is not of the previous
+// step.
+TEST(LsdContactLanes, OnlyAFreshContactChangesTheConstantsOfItsHistory)
+{
+  std::mt19937_64 rng(17);
+  const double now = 12.0;
+  int fresh = 0, continuing = 0;
+  for (int batch = 0; batch < 50; ++batch) {
+    lsd::ContactLanes<8> b;
+    b.clear();
+    Pair p[8];
+    for (int l = 0; l < 8; ++l) {
+      p[l] = draw(rng, now);
+      put(b, l, p[l]);
+    }
+    lsd::contact_lanes<false>(kNormal, kTangential, kRolling, now, kDt, b);
+    for (int l = 0; l < 8; ++l) {
+      const bool is_new = p[l].tin[lsd::kTangentialStampSlot] != lsd::contact_stamp(now - 1.0);
+      EXPECT_EQ(b.fresh[l], is_new ? 1.0 : 0.0);
+      (is_new ? fresh : continuing) += 1;
+      if (is_new) continue;
+      for (int s = lsd::kTangentialStepSlots; s < lsd::kTangentialSlots; ++s)
+        EXPECT_EQ(b.tout[s][l], p[l].tin[s]) << "tangential slot " << s;
+      for (int s = lsd::kRollingReffSlot; s < lsd::kRollingSlots; ++s)
+        EXPECT_EQ(b.rout[s][l], p[l].rin[s]) << "rolling slot " << s;
+    }
+  }
+  EXPECT_GT(fresh, 50);
+  EXPECT_GT(continuing, 200);
+}
+
 // With a cohesion element between them, the lanes hand out the normal force and the tangential
 // force apart: their sum, taken in LIGGGHTS' order ((0 + F_n n) + F_t), is the pair force of the
 // batch without cohesion, bit for bit; the torques and histories are the same.

@@ -227,6 +227,7 @@ private:
     int **firstneigh = list->firstneigh;
     const double cdf = lmp->neighbor->contactDistanceFactor;
     const double close_factor = cdf * cdf;
+    const bool close_range = close_factor > 1.0;  // else no pair apart is inside it (dry cases)
     LIGGGHTS::ContactModels::SurfacesIntersectData pass_data;
     pass_data.computeflag = 1;
     pass_data.shearupdate = 1;
@@ -245,7 +246,7 @@ private:
         const double rsq = dx * dx + dy * dy + dz * dz;
         const double radsum = radi + radius[j];
         const bool touching = rsq < radsum * radsum;
-        if (touching || rsq < close_factor * radsum * radsum)
+        if (touching || (close_range && rsq < close_factor * radsum * radsum))
           visit(i, j, jj, dx, dy, dz, rsq, radsum, touching);
       }
     }
@@ -339,11 +340,14 @@ private:
       int i, j;
       int *flags;
       double *hist;
-      int lane;  // lane of a touching pair, -1: a close pair
-      double d[3], rsq;
+      int lane;     // lane of a touching pair, -1: a close pair
+      double d[3];  // close pairs only (a touching pair's are in its lane)
+      double rsq;
     };
+    // the per-atom arrays of the pass (contiguous 3-vectors: x[j] = x0 + 3 j, see traverse)
     LAMMPS_NS::Atom *atom;
-    const double *x0, *v0, *omega0;  // contiguous per-atom 3-vectors (see pass_batched)
+    const double *v0, *omega0, *radius, *rmass;
+    double *f0, *torque0;
     Model &cm;
     const wetdem::NormalLSD &mn;
     const wetdem::TangentialLSD &mt;
@@ -356,8 +360,9 @@ private:
 
     Batch(LAMMPS_NS::LAMMPS *lmp, Model &model, const wetdem::NormalLSD &n_,
           const wetdem::TangentialLSD &t_, const wetdem::RollingLSD &r_)
-      : atom(lmp->atom), x0(lmp->atom->x[0]), v0(lmp->atom->v[0]), omega0(lmp->atom->omega[0]),
-        cm(model), mn(n_), mt(t_), mr(r_), nlocal(lmp->atom->nlocal),
+      : atom(lmp->atom), v0(lmp->atom->v[0]), omega0(lmp->atom->omega[0]),
+        radius(lmp->atom->radius), rmass(lmp->atom->rmass), f0(lmp->atom->f[0]),
+        torque0(lmp->atom->torque[0]), cm(model), mn(n_), mt(t_), mr(r_), nlocal(lmp->atom->nlocal),
         toff(model.tangential_model().history_offset()),
         roff(model.tangential_model().rolling_offset()), n(0), m(0),
         newton_pair(lmp->force->newton_pair != 0), now(static_cast<double>(lmp->update->ntimestep)),
@@ -366,8 +371,7 @@ private:
       lanes.clear();
     }
 
-    WETDEM_HOT_INLINE Entry &entry(int i, int j, double dx, double dy, double dz, double rsq,
-                                   int *flags, double *hist, int lane)
+    WETDEM_HOT_INLINE Entry &entry(int i, int j, int *flags, double *hist, int lane)
     {
       Entry &e = entries[m++];
       e.i = i;
@@ -375,26 +379,23 @@ private:
       e.flags = flags;
       e.hist = hist;
       e.lane = lane;
-      e.d[0] = dx;
-      e.d[1] = dy;
-      e.d[2] = dz;
-      e.rsq = rsq;
       return e;
     }
 
     WETDEM_HOT_INLINE void add_touching(int i, int j, double dx, double dy, double dz, double rsq,
                                         int *flags, double *hist)
     {
-      wetdem::lsd::ContactLanes<kLanes> &b = lanes;
+      using namespace wetdem::lsd;
+      ContactLanes<kLanes> &b = lanes;
       const double *vi = v0 + 3 * i, *vj = v0 + 3 * j, *wi = omega0 + 3 * i, *wj = omega0 + 3 * j;
       b.d[0][n] = dx;
       b.d[1][n] = dy;
       b.d[2][n] = dz;
       b.rsq[n] = rsq;
-      b.radi[n] = atom->radius[i];
-      b.radj[n] = atom->radius[j];
-      b.mi[n] = atom->rmass[i];
-      b.mj[n] = atom->rmass[j];
+      b.radi[n] = radius[i];
+      b.radj[n] = radius[j];
+      b.mi[n] = rmass[i];
+      b.mj[n] = rmass[j];
       for (int c = 0; c < 3; ++c) {
         b.vi[c][n] = vi[c];
         b.vj[c][n] = vj[c];
@@ -402,16 +403,21 @@ private:
         b.wj[c][n] = wj[c];
       }
       const double *ht = hist + toff, *hr = hist + roff;
-      for (int s = 0; s < wetdem::lsd::kTangentialSlots; ++s) b.tin[s][n] = ht[s];
-      for (int s = 0; s < wetdem::lsd::kRollingSlots; ++s) b.rin[s][n] = hr[s];
-      entry(i, j, dx, dy, dz, rsq, flags, hist, n);
+      for (int s = 0; s < kTangentialSlots; ++s) b.tin[s][n] = ht[s];
+      for (int s = 0; s < kRollingSlots; ++s)
+        if (s != kRollingUnusedSlot) b.rin[s][n] = hr[s];
+      entry(i, j, flags, hist, n);
       if (++n == kLanes || m == kEntries) flush();
     }
 
     WETDEM_HOT_INLINE void add_close(int i, int j, double dx, double dy, double dz, double rsq,
                                      int *flags, double *hist)
     {
-      entry(i, j, dx, dy, dz, rsq, flags, hist, -1);
+      Entry &e = entry(i, j, flags, hist, -1);
+      e.d[0] = dx;
+      e.d[1] = dy;
+      e.d[2] = dz;
+      e.rsq = rsq;
       if (m == kEntries) flush();
     }
 
@@ -426,7 +432,7 @@ private:
           write_touching(e, fi, fj);
         } else {
           wetdem_liggghts::LeanContact c;
-          lean_contact(e, c);
+          lean_contact(e, e.d, e.rsq, c);
           c.has_force_update = false;
           FastPairLoop::close(cm, c, fi, fj);
           if (!c.has_force_update) continue;
@@ -438,21 +444,22 @@ private:
       n = m = 0;
     }
 
-    // the record the elements' scalar functions read, for entry e
-    WETDEM_HOT_INLINE void lean_contact(const Entry &e, wetdem_liggghts::LeanContact &c) const
+    // the record the elements' scalar functions read, for entry e at separation d, rsq
+    WETDEM_HOT_INLINE void lean_contact(const Entry &e, const double d[3], double rsq,
+                                        wetdem_liggghts::LeanContact &c) const
     {
       c.area_ratio = 1.0;
       c.i = e.i;
       c.j = e.j;
       c.itype = atom->type[e.i];
       c.jtype = atom->type[e.j];
-      c.radi = atom->radius[e.i];
-      c.radj = atom->radius[e.j];
+      c.radi = radius[e.i];
+      c.radj = radius[e.j];
       c.radsum = c.radi + c.radj;
-      c.rsq = e.rsq;
-      c.delta[0] = e.d[0];
-      c.delta[1] = e.d[1];
-      c.delta[2] = e.d[2];
+      c.rsq = rsq;
+      c.delta[0] = d[0];
+      c.delta[1] = d[1];
+      c.delta[2] = d[2];
       c.contact_flags = e.flags;
       c.contact_history = e.hist;
       c.v_i = atom->v[e.i];
@@ -462,18 +469,25 @@ private:
     }
 
     // a touching pair's history, flags and force/torque from its lane (and, wet, the cohesion
-    // element between the normal and the tangential force, as LIGGGHTS' loop orders them)
+    // element between the normal and the tangential force, as LIGGGHTS' loop orders them); the
+    // blocks' constants only when the contact formed at this step (else they are unchanged)
     WETDEM_HOT_INLINE void write_touching(const Entry &e, LIGGGHTS::ContactModels::ForceData &fi,
                                           LIGGGHTS::ContactModels::ForceData &fj)
     {
-      const wetdem::lsd::ContactLanes<kLanes> &b = lanes;
+      using namespace wetdem::lsd;
+      const ContactLanes<kLanes> &b = lanes;
       const int l = e.lane;
       *e.flags |= LIGGGHTS::ContactModels::CONTACT_NORMAL_MODEL |
                   LIGGGHTS::ContactModels::CONTACT_TANGENTIAL_MODEL |
                   LIGGGHTS::ContactModels::CONTACT_ROLLING_MODEL;
       double *ht = e.hist + toff, *hr = e.hist + roff;
-      for (int s = 0; s < wetdem::lsd::kTangentialSlots; ++s) ht[s] = b.tout[s][l];
-      for (int s = 0; s < wetdem::lsd::kRollingSlots; ++s) hr[s] = b.rout[s][l];
+      for (int s = 0; s < kTangentialStepSlots; ++s) ht[s] = b.tout[s][l];
+      for (int s = 0; s < kRollingStepSlots; ++s) hr[s] = b.rout[s][l];
+      if (b.fresh[l] != 0.0) {
+        for (int s = kTangentialStepSlots; s < kTangentialSlots; ++s) ht[s] = b.tout[s][l];
+        for (int s = kRollingStepSlots; s < kRollingSlots; ++s)
+          if (s != kRollingUnusedSlot) hr[s] = b.rout[s][l];
+      }
       for (int c = 0; c < 3; ++c) {
         fi.delta_F[c] = b.Fi[c][l];
         fj.delta_F[c] = b.Fj[c][l];
@@ -482,7 +496,8 @@ private:
       }
       if (kWet) {
         wetdem_liggghts::LeanContact c;
-        lean_contact(e, c);
+        const double d[3] = {b.d[0][l], b.d[1][l], b.d[2][l]};
+        lean_contact(e, d, b.rsq[l], c);
         c.meff = b.meff[l];
         c.vn = b.vn[l];
         for (int k = 0; k < 3; ++k) c.en[k] = b.en[k][l];

@@ -91,11 +91,22 @@ def binary_of(rundir: Path) -> str | None:
 
 
 def process_cpu_s(pid: int) -> float:
-    """User + system CPU seconds a running process has used so far (/proc/PID/stat); 0 if it is
-    gone."""
-    try:
-        fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
-    except (OSError, IndexError):
-        return 0.0
-    # after the command name: state is field 3, utime 14 and stime 15 (proc(5))
-    return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+    """User + system CPU seconds a running process and its descendants (the ranks under mpirun)
+    have used so far, the children they have reaped included (/proc/PID/stat); 0 if it is gone."""
+    stats = {}
+    for path in Path("/proc").glob("[0-9]*/stat"):
+        try:
+            fields = path.read_text().rsplit(")", 1)[1].split()
+        except (OSError, IndexError):
+            continue
+        # after the command name: ppid is field 4, utime .. cstime fields 14-17 (proc(5))
+        stats[int(path.parent.name)] = (int(fields[1]), sum(int(f) for f in fields[11:15]))
+    tree, total, grew = {pid}, 0, True
+    while grew:
+        grew = False
+        for p, (ppid, _) in stats.items():
+            if ppid in tree and p not in tree:
+                tree.add(p)
+                grew = True
+    total = sum(stats[p][1] for p in tree if p in stats)
+    return total / os.sysconf("SC_CLK_TCK")

@@ -17,7 +17,19 @@ KN_SEED = case_float("kn_seed")  # the cases' default [N/m] (k_n = kn_seed D / 0
 RESTITUTION = case_float("restitution")  # the cases' default (enters t_c / t_crit)
 
 
-KEYS = {"preset", "D", "revolutions", "cases", "settings", "seeds", "cell", "frozen", "vars"}
+KEYS = {
+    "preset",
+    "D",
+    "revolutions",
+    "cases",
+    "settings",
+    "seeds",
+    "cell",
+    "frozen",
+    "vars",
+    "ranks",
+    "keep_frames",
+}
 # -var names the runner sets itself (member.command): a study's `vars` may not set them
 RUNNER_VARS = (
     {"casedir", "preset", "D", "revolutions", "seed_small", "seed_large"}
@@ -71,6 +83,8 @@ class Study:
     cell: float | None  # None = drumpost's auto rule
     frozen: dict[str, str]
     vars: dict[str, str] = field(default_factory=dict)  # further -var NAME VALUE of every member
+    ranks: int = 1  # MPI ranks of every member (mpirun -np)
+    keep_frames: tuple[float, ...] = ()  # revolutions whose particle frames results keep (gzip)
 
     @property
     def reference(self) -> Setting:
@@ -168,7 +182,29 @@ def load_study(name: str, path: Path = DEFAULT_CONFIG) -> Study:
         cell=None if cell == "auto" else _positive(cell, "cell", where),
         frozen={c: str(frozen.get(c, "")) for c in cases},
         vars=_vars(t.get("vars", {}), where),
+        ranks=_ranks(t.get("ranks", 1), where),
+        keep_frames=_keep_frames(t.get("keep_frames", []), float(t["revolutions"]), where),
     )
+
+
+def _ranks(raw, where: str) -> int:
+    if isinstance(raw, bool) or not isinstance(raw, int) or raw < 1:
+        raise ConfigError(f"{where}: ranks must be an integer >= 1 (MPI ranks), got {raw!r}")
+    return raw
+
+
+def _keep_frames(raw, revolutions: float, where: str) -> tuple[float, ...]:
+    """Revolutions of the rotation whose particle frames the results keep, in [0, revolutions]."""
+    ok = isinstance(raw, list) and all(
+        isinstance(r, (int, float)) and not isinstance(r, bool) and 0.0 <= r <= revolutions
+        for r in raw
+    )
+    if not ok:
+        raise ConfigError(
+            f"{where}: keep_frames must be a list of revolutions in [0, {revolutions:g}], "
+            f"got {raw!r}"
+        )
+    return tuple(sorted(float(r) for r in raw))
 
 
 def _vars(raw, where: str) -> dict[str, str]:

@@ -114,6 +114,7 @@ def case_setting(member: Member, study: Study, frozen: Frozen) -> tuple[float, f
 def command(member: Member, study: Study, frozen: Frozen, rundir: Path, nice: int) -> list[str]:
     steps_per_tc, kn_seed = case_setting(member, study, frozen)
     cmd = [] if nice == 0 else ["nice", "-n", str(nice)]
+    cmd += mpirun(study.ranks)
     # -echo log: the commands go to the run's log.liggghts (not the screen), where drumpost reads
     # the pair dump's column layout (compute pair/gran/local keywords) from
     cmd += [
@@ -160,6 +161,15 @@ def command(member: Member, study: Study, frozen: Frozen, rundir: Path, nice: in
     return cmd
 
 
+def mpirun(ranks: int) -> list[str]:
+    """The launcher of a member on `ranks` MPI ranks (none for one rank): Open MPI's mpirun, which
+    refuses to run as root unless told (containers and CI run as root)."""
+    if ranks == 1:
+        return []
+    root = ["--allow-run-as-root"] if os.geteuid() == 0 else []
+    return ["mpirun", *root, "-np", str(ranks)]
+
+
 def _die_with_parent() -> None:
     """Child side: SIGTERM when the runner dies (Linux prctl PR_SET_PDEATHSIG), so that a killed
     runner never leaves a LIGGGHTS process writing into a run folder."""
@@ -203,6 +213,15 @@ _NROT = re.compile(r"^drum: period T = \S+ s \(Froude \S+\), (\S+) revolutions =
 _DUMP_STEP = re.compile(r"particles_(\d+)\.dump(\.gz)?$")
 
 
+def steps_per_revolution(screen: Path) -> float | None:
+    """Rotation steps per revolution from the case's period line (None before it is printed)."""
+    try:
+        m = _NROT.search(screen.read_text(errors="replace"))
+    except OSError:
+        return None
+    return None if m is None else int(m.group(2)) / float(m.group(1))
+
+
 def rotation_progress(rundir: Path, screen: Path, since: float = 0.0) -> float | None:
     """Revolutions reached by the rotation phase, from the last particle dump written at or
     after `since` (a time.time(); a resumed attempt rewrites the dumps of an interrupted one;
@@ -212,13 +231,10 @@ def rotation_progress(rundir: Path, screen: Path, since: float = 0.0) -> float |
         for p in rundir.glob("particles_*.dump*")
         if (m := _DUMP_STEP.search(p.name)) and p.stat().st_mtime >= since
     ]
-    try:
-        m = _NROT.search(screen.read_text(errors="replace"))
-    except OSError:
-        m = None
-    if not steps or m is None:
+    per_rev = steps_per_revolution(screen)
+    if not steps or per_rev is None:
         return None
-    return max(steps) / int(m.group(2)) * float(m.group(1))
+    return max(steps) / per_rev
 
 
 def parse_run_log(text: str) -> dict:

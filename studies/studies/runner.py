@@ -15,7 +15,7 @@ from typing import Callable
 
 from drumpost.atomic import write_text_atomic
 
-from . import attempts
+from . import attempts, keep
 from .casevars import index_value
 from .choice import cost
 from .config import Member, Study
@@ -30,6 +30,7 @@ from .member import (
     rotation_progress,
     run_liggghts,
     sha256,
+    steps_per_revolution,
     summary,
     write_segregation_csv,
     write_thermo_csv,
@@ -245,7 +246,7 @@ def run_member(
     if step is not None:
         cmd = [*cmd, "-var", "resume", "1"]
     screen = paths.runs / f"{m.name}.screen.txt"
-    tick = _progress(m, study, frozen, rundir, screen, prior, log, resumed=step is not None)
+    tick = _progress(m, study, frozen, (rundir, resdir), screen, prior, log, step is not None)
     rc, wall, cpu = run_liggghts(cmd, paths.runs, screen, tick, tick_s)
     if rundir.exists():
         attempts.record(rundir, prior, wall, cpu, frozen.binary_sha256)
@@ -265,6 +266,12 @@ def run_member(
     write_json_atomic(rundir / "run.json", run | {"binary_sha256": frozen.binary_sha256})
     res = _collect(m, study, frozen, rundir, resdir, wall, cpu, cmd)
     res["attempts"] = len(prior) + 1
+    per_rev = steps_per_revolution(rundir / "screen.txt")
+    if study.keep_frames and per_rev:
+        keep.keep_frames(rundir, resdir / "frames", study.keep_frames, per_rev)
+    keep.write_status(
+        resdir, m, study, "complete", revolutions=study.revolutions, wall_s=wall, cpu_s=cpu
+    )
     if any(a.get("from_log") for a in prior):
         res["cpu_note"] = (
             "an earlier attempt left no attempts.json: its time is the loop time of its "
@@ -278,33 +285,45 @@ def _progress(
     m: Member,
     study: Study,
     frozen: Frozen,
-    rundir: Path,
+    dirs: tuple[Path, Path],
     screen: Path,
     prior: list[dict],
     log: Log,
     resumed: bool,
 ) -> Callable[[float, float], None]:
-    """The tick of a running member: records the attempt's times and logs the revolutions done
-    (from the dumps this attempt wrote) with the member's ETA."""
+    """The tick of a running member: records the attempt's times, logs the revolutions done (from
+    the dumps this attempt wrote) with the member's ETA, and writes them to its results'
+    status.json with the particle frames the study keeps (keep.py)."""
+    rundir, resdir = dirs
     start: list[tuple[float, float]] = [] if resumed else [(0.0, 0.0)]
     started = time.time() - 1.0  # dumps of this attempt (1 s for the file times' resolution)
 
     def tick(elapsed: float, cpu_now: float) -> None:
         if rundir.exists():
             attempts.record(rundir, prior, elapsed, cpu_now, frozen.binary_sha256)
+        so_far = {
+            "wall_s": elapsed + sum(a["wall_s"] for a in prior),
+            "cpu_s": cpu_now + sum(a["cpu_s"] for a in prior),
+        }
         rev = rotation_progress(rundir, screen, started)
         if rev is None:
             log(f"{m.name}: filling/settling, {elapsed / 60:.1f} min")
+            keep.write_status(resdir, m, study, "filling", **so_far)
             return
         if not start:  # a resumed attempt: its rate from the first dump it is seen at
             start.append((elapsed, rev))
         t0, rev0 = start[0]
         rate = (rev - rev0) / (elapsed - t0) if rev > rev0 else 0.0  # revolutions per s
-        left = "" if rate <= 0 else f", member ETA {(study.revolutions - rev) / rate / 60:.0f} min"
+        eta_s = (study.revolutions - rev) / rate if rate > 0 else math.nan
+        left = "" if rate <= 0 else f", member ETA {eta_s / 60:.0f} min"
         log(
             f"{m.name}: rotation {rev:.3f}/{study.revolutions:g} rev (last dump), "
             f"{elapsed / 60:.1f} min{left}"
         )
+        per_rev = steps_per_revolution(screen)
+        if study.keep_frames and per_rev:
+            keep.keep_frames(rundir, resdir / "frames", study.keep_frames, per_rev)
+        keep.write_status(resdir, m, study, "rotating", revolutions=rev, eta_s=eta_s, **so_far)
 
     return tick
 

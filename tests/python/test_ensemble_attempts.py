@@ -5,6 +5,9 @@ exists with exactly the recorded size; a finished run is not resumed."""
 from __future__ import annotations
 
 import os
+import subprocess
+import sys
+import time
 from pathlib import Path
 
 import pytest
@@ -61,7 +64,38 @@ def test_the_cpu_time_of_a_running_process_is_read_from_proc() -> None:
     while os.times().user - t0.user < 0.2:  # burn 0.2 s of user time
         pass
     now = os.times()
-    assert attempts.process_cpu_s(os.getpid()) == pytest.approx(now.user + now.system, abs=0.05)
+    own = now.user + now.system + now.children_user + now.children_system  # reaped children too
+    assert attempts.process_cpu_s(os.getpid()) == pytest.approx(own, abs=0.05)
+
+
+def _wait_for(check, timeout_s: float = 60.0) -> None:
+    t0 = time.monotonic()
+    while not check():
+        assert time.monotonic() - t0 < timeout_s, "timed out"
+        time.sleep(0.05)
+
+
+def test_the_cpu_time_of_a_process_counts_its_descendants(tmp_path: Path) -> None:
+    """As mpirun's ranks: a shell whose child burns CPU while the shell itself waits, counted
+    while the child runs and after the shell has reaped it."""
+    burn = "import time; t = time.process_time(); exec('while time.process_time() - t < {}: pass')"
+    done = tmp_path / "done"
+    # a child that burns 0.6 s, then the shell marks it done and waits
+    script = f'{sys.executable} -c "{burn.format(0.6)}"; touch {done}; sleep 30'
+    shell = subprocess.Popen(["sh", "-c", script])
+    try:
+        _wait_for(done.exists)
+        assert 0.5 < attempts.process_cpu_s(shell.pid) < 1.0
+    finally:
+        shell.kill()
+        shell.wait()
+    # a child that burns 30 s: seen while it runs
+    shell = subprocess.Popen(["sh", "-c", f'{sys.executable} -c "{burn.format(30)}"'])
+    try:
+        _wait_for(lambda: attempts.process_cpu_s(shell.pid) > 0.3)
+    finally:
+        subprocess.run(["pkill", "-P", str(shell.pid)])
+        shell.wait()
 
 
 def test_without_an_attempts_file_the_earlier_work_is_the_logs_loop_time_marked_as_such(

@@ -66,6 +66,37 @@ def test_vars_the_runner_cannot_honour_are_refused(
         _load(tmp_path, vars_toml)
 
 
+@pytest.mark.parametrize(
+    ("extra", "named"),
+    [
+        ("ranks = 0", "ranks must be an integer >= 1"),
+        ("ranks = 2.0", "ranks must be an integer >= 1"),
+        ("ranks = true", "ranks must be an integer >= 1"),
+        ("keep_frames = [0.0, 7.0]", "keep_frames must be a list of revolutions in [0, 6]"),
+        ("keep_frames = [-0.5]", "keep_frames must be a list of revolutions in [0, 6]"),
+        ("keep_frames = 1.0", "keep_frames must be a list of revolutions in [0, 6]"),
+    ],
+)
+def test_ranks_and_kept_frames_outside_their_range_are_refused(
+    tmp_path: Path, extra: str, named: str
+) -> None:
+    path = tmp_path / "studies.toml"
+    path.write_text(STUDY.replace("{VARS}", "{}") + extra + "\n")
+    with pytest.raises(ConfigError, match=re.escape(named)):
+        load_study("s", path)
+
+
+def test_a_study_on_two_ranks_runs_its_members_under_mpirun(tmp_path: Path) -> None:
+    path = tmp_path / "studies.toml"
+    path.write_text(STUDY.replace("{VARS}", "{}") + "ranks = 2\nkeep_frames = [0, 0.5, 1]\n")
+    study = load_study("s", path)
+    assert study.ranks == 2 and study.keep_frames == (0.0, 0.5, 1.0)
+    frozen = Frozen("abc1234", REPO / "cases", Path("/bin/true"), "0" * 64)
+    cmd = command(study.members()[0], study, frozen, tmp_path / "m", 10)
+    assert cmd[:3] == ["nice", "-n", "10"] and cmd[3] == "mpirun"
+    assert cmd[cmd.index("-np") + 1] == "2" and cmd[cmd.index("-np") + 2] == "/bin/true"
+
+
 def test_a_var_the_case_files_do_not_define_is_refused(tmp_path: Path) -> None:
     study = _load(tmp_path, "{ paper_count = 1 }")  # misspelt: the cases define paper_counts
     with pytest.raises(StudyError, match="vars paper_count are not variables of the case files"):

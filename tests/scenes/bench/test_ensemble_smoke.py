@@ -9,9 +9,11 @@ k_n = 1000 N/m x D / 0.5 m) and against the critical step the C++ check prints."
 
 from __future__ import annotations
 
+import gzip
 import json
 import math
 import os
+import re
 import resource
 import shutil
 import signal
@@ -216,3 +218,51 @@ def test_an_interrupted_member_resumes_from_its_checkpoint_and_ends_as_if_uninte
     assert again["cpu_s"] == pytest.approx(first["cpu_s"] + rows[1]["cpu_s"], rel=1e-12)
     assert (study / "results" / "smoke" / name / "S.csv").read_text() == s_uninterrupted
     assert "drum: resumed at step 0 of" in (rundir / "log.liggghts").read_text()
+
+
+# A member on two MPI ranks that keeps particle frames (the paper drum's study): the test
+# preset's 0.01 revolution writes a frame every 1/300 revolution (steps 0, 563, 1126, 1689).
+CONFIG_RANKS = """
+seed_pairs = [[15485863, 32452843]]
+[studies.smoke]
+preset = "test"
+D = 0.04
+revolutions = 0.01
+cases = ["dry"]
+settings = [[0.2, 1.0]]
+seeds = 1
+cell = "auto"
+ranks = 2
+keep_frames = [0.0, 0.004]
+"""
+
+
+def test_a_member_on_two_ranks_keeps_its_frames_and_a_final_status(tmp_path: Path) -> None:
+    if not BINARY.exists():
+        raise FileNotFoundError(f"{BINARY} not found: run `make build` or set LIGGGHTS_BIN")
+    (tmp_path / "studies.toml").write_text(CONFIG_RANKS)
+    _run(tmp_path, "--tick", "1")
+    res = tmp_path / "results" / "smoke" / "dry_f0.2_k1_s1"
+    member = json.loads((res / "member.json").read_text())
+    assert member["status"] == "complete"
+    assert member["command"][0] == "mpirun" and member["command"][-2:] != ["-np", "2"]
+    assert (
+        "-np" in member["command"] and member["command"][member["command"].index("-np") + 1] == "2"
+    )
+    log = (tmp_path / "runs" / "smoke" / "dry_f0.2_k1_s1" / "log.liggghts").read_text()
+    assert "on 2 procs" in log
+    status = json.loads((res / "status.json").read_text())
+    assert status["state"] == "complete" and status["revolutions"] == 0.01
+    assert status["cpu_s"] == member["cpu_s"]
+    # the frames nearest to 0 and 0.004 revolution, from the run's own schedule
+    rundir = tmp_path / "runs" / "smoke" / "dry_f0.2_k1_s1"
+    m = re.search(r"^drum: period T = \S+ s .*?, (\S+) revolutions = (\d+) steps", log, re.M)
+    per_rev = int(m.group(2)) / float(m.group(1))
+    steps = sorted(int(p.name.split("_")[1].split(".")[0]) for p in rundir.glob("particles_*"))
+    nearest = min(steps, key=lambda st: abs(st - 0.004 * per_rev))
+    kept = sorted(p.name for p in (res / "frames").iterdir())
+    assert kept == sorted(["particles_0.dump.gz", f"particles_{nearest}.dump.gz"])
+    with gzip.open(res / "frames" / f"particles_{nearest}.dump.gz", "rt") as fh:
+        head = [next(fh) for _ in range(4)]
+    assert head[0].startswith("ITEM: TIMESTEP") and head[1].strip() == str(nearest)
+    assert int(head[3]) == 557  # every bead of the test drum

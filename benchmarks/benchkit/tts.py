@@ -28,6 +28,7 @@ from studies.timestep import damping_ratio, steps_per_contact_time
 from . import report
 
 ROTATION_S = 360.0  # 6 revolutions at 1 rpm (the paper)
+PERIOD_S = 60.0  # one revolution of the 500 mm drum at 1 rpm
 
 
 def _case_setting() -> tuple[float, float]:
@@ -160,6 +161,8 @@ def result_rows(rows: Sequence[Mapping], ensemble: Path, study: Study) -> list[r
         if label == "chosen setting" and c.undecided:
             detail += f"; cheaper settings not finished: {', '.join(c.undecided)}"
         out.append(report.row("tts", scene, "steps per case", t["steps"], "steps", detail))
+        if label == "chosen setting":
+            out += _per_revolution(t, scene)
         for p in (16, 64):
             for case in ("dry", "wet"):
                 out.append(
@@ -173,3 +176,22 @@ def result_rows(rows: Sequence[Mapping], ensemble: Path, study: Study) -> list[r
                     )
                 )
     return out
+
+
+def _per_revolution(t: dict, scene: str) -> list[report.Row]:
+    """Hours per revolution of the full drum on 1 and 2 ranks (the 1-rank step of fullmpi, the
+    measured 1 -> 2 rank speedup), dry and wet: the cost of the paper's drum run here."""
+    revs = ROTATION_S / PERIOD_S
+    return [
+        report.row(
+            "tts",
+            scene,
+            f"{case} hours per revolution on {p} rank{'s' if p > 1 else ''}",
+            None if t["hours"][(p, case)] is None else t["hours"][(p, case)] / revs,
+            "h",
+            f"{revs:g} revolutions per case; 1-rank step and 1 -> 2 rank speedup of fullmpi "
+            "(104,453 beads)",
+        )
+        for p in (1, 2)
+        for case in ("dry", "wet")
+    ]

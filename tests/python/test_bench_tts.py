@@ -95,3 +95,19 @@ def test_each_setting_names_the_ensemble_verdict_of_each_case(tmp_path: Path) ->
     line = next(ln for ln in table.splitlines() if ln.startswith("| 0.3 t_crit"))
     assert "dry: no (5 members)" in line and "wet: not run yet" in line
     assert "dry: not run yet" in next(ln for ln in table.splitlines() if "| 0.2 t_crit" in ln)
+
+
+def test_hours_per_revolution_are_a_60_s_revolution_at_the_measured_step_times() -> None:
+    """One revolution of the paper's drum is 60 s at 1 rpm: 60 s / dt steps, at the 1-rank step
+    time and on 2 ranks at the measured speedup."""
+    steps_per_rev = _full_case_steps() * 60.0 / 360.0
+    rows = {
+        r["quantity"]: r["value"]
+        for r in tts._per_revolution(tts.table_of(_rows(), None, 1.0), "x")
+    }
+    assert rows["dry hours per revolution on 1 rank"] == pytest.approx(
+        steps_per_rev * 0.04 / 3600.0, rel=1e-12
+    )
+    assert rows["wet hours per revolution on 2 ranks"] == pytest.approx(
+        steps_per_rev * 0.08 / 1.6 / 3600.0, rel=1e-12
+    )

@@ -10,7 +10,13 @@
 //   liquidContent          scalar       liquid/solid volume of every particle, 0 <= c <= 0.2
 //                                       (Shi & McCarthy 2008 split; default volume rule)
 //   liquidBridgeVolume     scalar       V [m^3], > 0, every bridge (only with volume_fixed on)
-// Setting: volume_fixed on|off (default off).
+//   liquidRuptureSplit     scalar       exponent p of the rupture split r^p: 3 or 0 (only with
+//                                       liquid_migration on)
+// Settings: volume_fixed on|off (default off); liquid_migration on|off (default off: static
+// film). With migration the films move (kernels/liquid_migration.h, docs/liquid-bridge.md
+// "Liquid migration"): per-atom fix property/atom liquidFilm (restart), liquidInBridges (half of
+// each pair bridge + each wall bridge, recomputed every pass), liquidFilmChange and
+// liquidFilmDemand (scratch of one pass).
 //
 // Bridge life (history values, all visible in compute pair/gran/local):
 //   lb_state    1 while a bridge exists: formed on contact, kept while d <= D_rupt, broken
@@ -63,6 +69,8 @@
 #include "error.h"
 #include "kernels/contact_geometry.h"
 #include "kernels/liquid_bridge_toroidal.h"
+#include "kernels/liquid_migration.h"
+#include "neigh_list.h"
 
 namespace wetdem_liquid_bridge_params {
 
@@ -83,6 +91,11 @@ inline ScalarProperty *createLiquidBridgeVolumeLB(PropertyRegistry &registry, co
                                                   bool)
 {
   return MODEL_PARAMS::createScalarProperty(registry, "liquidBridgeVolume", caller);
+}
+inline ScalarProperty *createLiquidRuptureSplitLB(PropertyRegistry &registry, const char *caller,
+                                                  bool)
+{
+  return MODEL_PARAMS::createScalarProperty(registry, "liquidRuptureSplit", caller);
 }
 
 }  // namespace wetdem_liquid_bridge_params
@@ -128,7 +141,8 @@ public:
     : CohesionModelBase(lmp, hsetup, cmb), is_wall_(cmb->is_wall()), volume_fixed_(false),
       ntypes_(0), gamma_(0.0), mu_(0.0), dmin_(0.0), content_(0.0), volume_(0.0),
       range_factor_(1.0), count_(NULL), last_(NULL), counted_passes_(0), off_(false), pass_step_(0),
-      pass_count_all_j_(false), pass_nlocal_(0), pass_dt_(0.0)
+      pass_count_all_j_(false), pass_nlocal_(0), pass_dt_(0.0), migration_(false), split_p_(3.0),
+      film_(NULL), inbr_(NULL), dv_(NULL), demand_(NULL)
   {
     static const char *names[H_N] = {"lb_state", "lb_beta",    "lb_slope",    "lb_volume",
                                      "lb_drupt", "lb_fstatic", "lb_fviscous", "lb_step",
@@ -157,9 +171,21 @@ public:
   void registerSettings(Settings &settings)
   {
     settings.registerOnOff("volume_fixed", volume_fixed_, false);
+    settings.registerOnOff("liquid_migration", migration_, false);
   }
 
-  inline void postSettings(IContactHistorySetup *, ContactModelBase *) {}
+  // with migration the pair style creates the per-atom films when its command is read, so that
+  // dumps can use them before the first run and a restart file read before restores them
+  void postSettings(IContactHistorySetup *, ContactModelBase *)
+  {
+    if (!migration_) return;
+    if (volume_fixed_) {
+      error->all(FLERR,
+                 "cohesion liquid_bridge: liquid_migration on takes the bridge volume from "
+                 "the particle films: volume_fixed must be off (got on)");
+    }
+    if (!is_wall_) create_films("cohesion liquid_bridge");
+  }
 
   void connectToProperties(PropertyRegistry &registry)
   {
@@ -167,6 +193,8 @@ public:
     const double *theta = connect_liquid(registry, caller);
     if (force->cg_active()) error->cg(FLERR, caller);
     check_liquid(caller);
+    if (migration_) connect_migration(registry, caller);
+    else check_static_wall(caller);
     ntypes_ = registry.max_type();
     const double theta_max = set_type_pairs(theta, caller);
     off_ = (gamma_ == 0.0 && mu_ == 0.0) || (!volume_fixed_ && content_ == 0.0);
@@ -203,11 +231,13 @@ public:
       const int n = atom->nlocal + atom->nghost;
       for (int k = 0; k < n; ++k) c[k] = 0.0;
     }
+    if (migration_ && sidata.computeflag) migration_begin();
   }
 
   void endPass(SurfacesIntersectData &sidata, ForceData &, ForceData &)
   {
     if (count_ && sidata.computeflag && force->newton_pair) count_->do_reverse_comm();
+    if (migration_ && !off_ && sidata.computeflag) migration_end();
     if (sidata.computeflag && !off_ && counted_passes_ < 2) ++counted_passes_;
   }
 
@@ -234,8 +264,17 @@ public:
     if (off_) return;
     double *h = &sidata.contact_history[h0_];
     const double radj = sidata.is_wall ? 0.0 : sidata.radj;
-    if (h[H_STATE] != 1.0 || stale(h))
-      form_bridge(h, sidata.radi, radj, sidata.is_wall, sidata.itype, sidata.jtype, sidata.meff);
+    if (h[H_STATE] != 1.0 || stale(h)) {
+      double V;
+      if (!migration_) {
+        V = static_volume(sidata.radi, radj, sidata.is_wall);
+      } else {
+        if (!sidata.computeflag) return;  // a pass that only reports (pair/gran/local) moves none
+        if (h[H_STATE] == 1.0) give_back(sidata, h);  // a stale bridge returns its liquid first
+        V = take_films(sidata);
+      }
+      form_bridge(h, V, sidata.radi, radj, sidata.is_wall, sidata.itype, sidata.jtype, sidata.meff);
+    }
     apply(sidata, h, sidata.radi, radj, 0.0, sidata.vn, sidata.en[0], sidata.en[1], sidata.en[2],
           i_forces, j_forces);
   }
@@ -252,6 +291,10 @@ public:
     const double radj = scdata.is_wall ? 0.0 : scdata.radj;
     const double d = scdata.is_wall ? r - scdata.radi : r - scdata.radsum;
     if (d > h[H_DRUPT] || stale(h)) {
+      if (migration_) {
+        if (!scdata.computeflag) return;  // a pass that only reports (pair/gran/local)
+        give_back(scdata, h);
+      }
       break_bridge(h);
       if (scdata.contact_flags) *scdata.contact_flags &= ~CONTACT_COHESION_MODEL;
       return;
@@ -382,6 +425,7 @@ private:
   double largest_rupture_ratio(const char *caller, double theta_max, double rmin, bool have_atoms)
   {
     namespace lb = wetdem::liquid_bridge;
+    if (migration_) return lb::largest_rupture_ratio_split(theta_max, pendular_content(), is_wall_);
     if (!volume_fixed_) return lb::largest_rupture_ratio_split(theta_max, content_, is_wall_);
     if (!have_atoms) {
       char msg[512];
@@ -412,8 +456,10 @@ private:
                "%s (%s): gamma %g N/m, mu %g Pa s, d_min %g m, %s; contact distance "
                "factor %.4f (largest D_rupt/%s = %.4f)\n",
                caller, is_wall_ ? "wall" : "pair", gamma_, mu_, dmin_,
-               volume_fixed_ ? "fixed bridge volume" : "Shi & McCarthy volume split", range_factor_,
-               is_wall_ ? "r_i" : "(r_i + r_j)", need);
+               volume_fixed_ ? "fixed bridge volume"
+               : migration_  ? "liquid migration (Shi & McCarthy takes from the films)"
+                             : "Shi & McCarthy volume split",
+               range_factor_, is_wall_ ? "r_i" : "(r_i + r_j)", need);
       if (screen) fputs(msg, screen);
       if (logfile) fputs(msg, logfile);
     }
@@ -445,6 +491,228 @@ private:
         "liquidBridgeCountLast", "property/atom", "scalar", 0, 0, caller, false));
   }
 
+  // ---------------------------------------------------------------- liquid migration
+  // largest liquid content the model accepts (pendular regime): V_max of a bridge is the static
+  // rule's volume at this content
+  static double pendular_content() { return 0.2; }
+  // liquidFilm of an atom the pair style has not seen yet (set to c V_p at the next pass)
+  static double unset_film() { return -1e300; }
+
+  FixPropertyAtom *find_property_atom(const char *name, const char *caller) const
+  {
+    return static_cast<FixPropertyAtom *>(
+        modify->find_fix_property(name, "property/atom", "scalar", 0, 0, caller, false));
+  }
+
+  // the fix property/atom `name` (ID = name), created if absent
+  FixPropertyAtom *property_atom(const char *name, const char *restart, const char *ghost,
+                                 const char *reverse, const char *value, const char *caller)
+  {
+    if (FixPropertyAtom *f = find_property_atom(name, caller)) return f;
+    const char *args[9] = {name,    "all", "property/atom", name, "scalar",
+                           restart, ghost, reverse,         value};
+    modify->add_fix(9, const_cast<char **>(args));
+    return find_property_atom(name, caller);
+  }
+
+  // the pair style's per-atom films and scratch; a restart file read before (its per-atom data
+  // still pending) that holds no films is refused rather than read with unknown films
+  void create_films(const char *caller)
+  {
+    char msg[512];
+    const bool existed = find_property_atom("liquidFilm", caller) != NULL;
+    char unset[32];
+    snprintf(unset, sizeof unset, "%g", unset_film());
+    film_ = property_atom("liquidFilm", "yes", "yes", "no", unset, caller);
+    if (!existed && modify->nfix_restart_peratom > 0 && !film_->recent_restart) {
+      snprintf(msg, sizeof msg,
+               "%s: liquid_migration on, but the restart file has no liquidFilm (written with "
+               "liquid_migration off): the particle films are unknown; start from a restart "
+               "written with liquid_migration on",
+               caller);
+      error->all(FLERR, msg);
+    }
+    inbr_ = property_atom("liquidInBridges", "no", "no", "yes", "0.", caller);
+    dv_ = property_atom("liquidFilmChange", "no", "no", "yes", "0.", caller);
+    demand_ = property_atom("liquidFilmDemand", "no", "yes", "yes", "0.", caller);
+  }
+
+  // liquidRuptureSplit (3 or 0) and, for a wall, the pair style's films
+  void connect_migration(PropertyRegistry &registry, const char *caller)
+  {
+    char msg[512];
+    using namespace wetdem_liquid_bridge_params;
+    registry.registerProperty("liquidRuptureSplit", &createLiquidRuptureSplitLB);
+    registry.connect("liquidRuptureSplit", split_p_, caller);
+    if (!(split_p_ == 3.0 || split_p_ == 0.0)) {
+      snprintf(msg, sizeof msg,
+               "%s: liquidRuptureSplit (fix property/global, exponent p of the rupture split "
+               "r^p) must be 3 (volumes, as easo) or 0 (halves, as MercuryDPM), got %g",
+               caller, split_p_);
+      error->all(FLERR, msg);
+    }
+    if (!is_wall_) {
+      create_films(caller);
+      return;
+    }
+    film_ = find_property_atom("liquidFilm", caller);
+    inbr_ = find_property_atom("liquidInBridges", caller);
+    if (!film_ || !inbr_) {
+      snprintf(msg, sizeof msg,
+               "%s (wall): liquid_migration on needs the films of the pair style: "
+               "pair_style gran ... cohesion liquid_bridge liquid_migration on",
+               caller);
+      error->all(FLERR, msg);
+    }
+  }
+
+  // a wall without migration next to a pair style with it would make liquid from nothing
+  void check_static_wall(const char *caller)
+  {
+    if (!is_wall_ || !find_property_atom("liquidFilm", caller)) return;
+    char msg[512];
+    snprintf(msg, sizeof msg,
+             "%s (wall): the pair style moves liquid (liquid_migration on): set "
+             "liquid_migration on for fix wall/gran too (got off)",
+             caller);
+    error->all(FLERR, msg);
+  }
+
+  // films of atoms not seen before: c V_p; a negative film is refused
+  void init_films(int nlocal)
+  {
+    double *film = film_->vector_atom;
+    for (int k = 0; k < nlocal; ++k) {
+      if (film[k] <= 0.5 * unset_film()) {
+        const double r = atom->radius[k];
+        film[k] = content_ * (4.0 / 3.0) * wetdem::liquid_bridge::kPi * r * r * r;
+      } else if (!(film[k] >= 0.0 && film[k] < 1e300)) {
+        char msg[512];
+        snprintf(msg, sizeof msg,
+                 "cohesion liquid_bridge: liquidFilm (fix property/atom, film volume in m^3) "
+                 "must be >= 0, got %g for atom %ld of type %d",
+                 film[k], static_cast<long>(atom->tag[k]), atom->type[k]);
+        error->one(FLERR, msg);
+      }
+    }
+  }
+
+  // Phi of every atom: the sum of phi over the pairs that form a bridge in this pass (touching,
+  // no live bridge), as contact() will find them
+  void sweep_demand()
+  {
+    PairGran *pg = static_cast<PairGran *>(force->pair);
+    if (!pg->listgranhistory || !pg->listgranhistory->firstdouble) return;
+    double **first_hist = pg->listgranhistory->firstdouble;
+    const int dnum = pg->dnum();
+    NeighList *list = pg->list;
+    double **x = atom->x;
+    const double *radius = atom->radius;
+    double *dm = demand_->vector_atom;
+    for (int ii = 0; ii < list->inum; ++ii) {
+      const int i = list->ilist[ii];
+      const int *jlist = list->firstneigh[i];
+      for (int jj = 0; jj < list->numneigh[i]; ++jj) {
+        const int j = jlist[jj] & NEIGHMASK;
+        const double dx = x[i][0] - x[j][0], dy = x[i][1] - x[j][1], dz = x[i][2] - x[j][2];
+        const double rsq = dx * dx + dy * dy + dz * dz;
+        const double radsum = radius[i] + radius[j];
+        if (!(rsq < radsum * radsum)) continue;
+        const double *h = &first_hist[i][dnum * jj + h0_];
+        if (h[H_STATE] == 1.0 && !stale(h)) continue;
+        dm[i] += wetdem::liquid_migration::film_fraction(radius[i], 1.0 / radius[j]);
+        if (pass_count_all_j_ || j < pass_nlocal_)
+          dm[j] += wetdem::liquid_migration::film_fraction(radius[j], 1.0 / radius[i]);
+      }
+    }
+  }
+
+  // start of a pair pass: films of new atoms, scratch zeroed, films and Phi to the ghosts
+  void migration_begin()
+  {
+    const int nlocal = atom->nlocal, nall = nlocal + atom->nghost;
+    init_films(nlocal);
+    if (off_) return;
+    double *dv = dv_->vector_atom, *dm = demand_->vector_atom, *b = inbr_->vector_atom;
+    for (int k = 0; k < nall; ++k) dv[k] = dm[k] = b[k] = 0.0;
+    film_->do_forward_comm();
+    sweep_demand();
+    if (pass_count_all_j_) demand_->do_reverse_comm();
+    demand_->do_forward_comm();
+  }
+
+  // end of a pair pass: the takes and returns of the pass go into the films
+  void migration_end()
+  {
+    if (pass_count_all_j_) {
+      dv_->do_reverse_comm();
+      inbr_->do_reverse_comm();
+    }
+    double *film = film_->vector_atom, *dv = dv_->vector_atom;
+    for (int k = 0; k < atom->nlocal; ++k) {
+      film[k] += dv[k];
+      dv[k] = 0.0;
+      if (!(film[k] >= 0.0)) {
+        char msg[300];
+        snprintf(msg, sizeof msg,
+                 "cohesion liquid_bridge: internal error: film of atom %ld went negative (%g m^3)",
+                 static_cast<long>(atom->tag[k]), film[k]);
+        error->one(FLERR, msg);
+      }
+    }
+  }
+
+  // a bridge forms: its volume from the two films (pair: the takes go to liquidFilmChange, in
+  // tag order so that both processes of a pair across a boundary decide alike; wall: after the
+  // pair pass, straight from the film)
+  template<class Data>
+  double take_films(Data &data)
+  {
+    namespace lm = wetdem::liquid_migration;
+    namespace lb = wetdem::liquid_bridge;
+    double *film = film_->vector_atom;
+    const int i = data.i;
+    if (data.is_wall) {
+      const lm::FilmSide a = {film[i], lm::film_fraction(data.radi, 0.0), 1.0};
+      const lm::FilmSide none = {0.0, 0.0, 0.0};
+      const lm::Formation f =
+          lm::form(a, none, lb::shi_mccarthy_wall_volume(data.radi, pendular_content()));
+      film[i] -= f.volume;
+      return f.volume;
+    }
+    const int j = data.j;
+    const double ri = data.radi, rj = data.radj, *dm = demand_->vector_atom;
+    const lm::FilmSide si = {film[i], lm::film_fraction(ri, 1.0 / rj), dm[i]};
+    const lm::FilmSide sj = {film[j], lm::film_fraction(rj, 1.0 / ri), dm[j]};
+    const double vmax = lb::shi_mccarthy_pair_volume(ri, rj, pendular_content());
+    const bool i_first = atom->tag[i] < atom->tag[j];
+    const lm::Formation f = i_first ? lm::form(si, sj, vmax) : lm::form(sj, si, vmax);
+    double *dv = dv_->vector_atom;
+    dv[i] -= i_first ? f.take_a : f.take_b;
+    if (pass_count_all_j_ || j < pass_nlocal_) dv[j] -= i_first ? f.take_b : f.take_a;
+    return f.volume;
+  }
+
+  // a bridge ruptures (or is stale): its liquid back to the films (split r^p; a wall: all)
+  template<class Data>
+  void give_back(Data &data, const double *h)
+  {
+    const double V = h[H_VOLUME];
+    const int i = data.i;
+    if (data.is_wall) {
+      film_->vector_atom[i] += V;
+      return;
+    }
+    const int j = data.j;
+    const bool i_first = atom->tag[i] < atom->tag[j];
+    const wetdem::liquid_migration::Rupture r =
+        i_first ? wetdem::liquid_migration::rupture(V, data.radi, data.radj, split_p_)
+                : wetdem::liquid_migration::rupture(V, data.radj, data.radi, split_p_);
+    double *dv = dv_->vector_atom;
+    dv[i] += i_first ? r.give_a : r.give_b;
+    if (pass_count_all_j_ || j < pass_nlocal_) dv[j] += i_first ? r.give_b : r.give_a;
+  }
+
   bigint step_now() const { return is_wall_ ? update->ntimestep : pass_step_; }
 
   bool stale(const double *h) const { return step_now() - static_cast<bigint>(h[H_STEP]) > 1; }
@@ -454,18 +722,18 @@ private:
     for (int k = 0; k < H_N; ++k) h[k] = 0.0;
   }
 
-  void form_bridge(double *h, double radi, double radj, bool wall, int itype, int jtype,
+  // the static film's bridge volume (volume rule)
+  double static_volume(double radi, double radj, bool wall) const
+  {
+    if (volume_fixed_) return volume_;
+    if (wall) return wetdem::liquid_bridge::shi_mccarthy_wall_volume(radi, content_);
+    return wetdem::liquid_bridge::shi_mccarthy_pair_volume(radi, radj, content_);
+  }
+
+  void form_bridge(double *h, double V, double radi, double radj, bool wall, int itype, int jtype,
                    double meff)
   {
     break_bridge(h);
-    double V;
-    if (volume_fixed_) {
-      V = volume_;
-    } else if (wall) {
-      V = wetdem::liquid_bridge::shi_mccarthy_wall_volume(radi, content_);
-    } else {
-      V = wetdem::liquid_bridge::shi_mccarthy_pair_volume(radi, radj, content_);
-    }
     const TypePair &c = coeff_[itype * (ntypes_ + 1) + jtype];
     const double D = wetdem::liquid_bridge::rupture_distance(c.theta, V);
     const double range = (range_factor_ - 1.0) * (wall ? radi : radi + radj);
@@ -563,6 +831,15 @@ private:
       cnt[data.i] += 1.0;
       if (!wall && (pass_count_all_j_ || data.j < pass_nlocal_)) cnt[data.j] += 1.0;
     }
+    if (inbr_ && data.computeflag) {
+      double *b = inbr_->vector_atom;
+      if (wall) {
+        b[data.i] += h[H_VOLUME];
+      } else {
+        b[data.i] += 0.5 * h[H_VOLUME];
+        if (pass_count_all_j_ || data.j < pass_nlocal_) b[data.j] += 0.5 * h[H_VOLUME];
+      }
+    }
   }
 
   // Per-type-pair force tables (kernel BridgeTable) for atom types whose particles all have one
@@ -575,7 +852,7 @@ private:
     tables_.clear();
     table_inv2R_.clear();
     table_index_.assign((ntypes_ + 1) * (ntypes_ + 1), -1);
-    if (off_ || !have_atoms) return;
+    if (off_ || !have_atoms || migration_) return;  // migration: a volume per bridge
     std::vector<double> rmin(ntypes_ + 1, 1e300), rmax(ntypes_ + 1, -1e300), gmin(ntypes_ + 1),
         gmax(ntypes_ + 1);
     for (int k = 0; k < atom->nlocal; ++k) {
@@ -693,6 +970,9 @@ private:
   FixPropertyAtom *last_;  // liquidBridgeCountLast: counts of the previous evaluation
   int counted_passes_;     // passes counted by this process (0, 1, 2 = 2 or more)
   bool off_;
+  bool migration_;  // liquid_migration on
+  double split_p_;  // liquidRuptureSplit: exponent p of the rupture split
+  FixPropertyAtom *film_, *inbr_, *dv_, *demand_;  // liquidFilm, liquidInBridges, scratch
 };
 
 }  // namespace ContactModels

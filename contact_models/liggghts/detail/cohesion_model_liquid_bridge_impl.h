@@ -512,7 +512,11 @@ private:
     const char *args[9] = {name,    "all", "property/atom", name, "scalar",
                            restart, ghost, reverse,         value};
     modify->add_fix(9, const_cast<char **>(args));
-    return find_property_atom(name, caller);
+    FixPropertyAtom *f = find_property_atom(name, caller);
+    // the values are set here and by the model: not again by Modify::setup of the first run
+    // (which would reset them after the setup pass)
+    f->just_created = 0;
+    return f;
   }
 
   // the pair style's per-atom films and scratch; a restart file read before (its per-atom data

@@ -557,6 +557,7 @@ private:
     }
     if (!is_wall_) {
       create_films(caller);
+      check_films(caller);
       return;
     }
     film_ = find_property_atom("liquidFilm", caller);
@@ -582,7 +583,34 @@ private:
     error->all(FLERR, msg);
   }
 
-  // films of atoms not seen before: c V_p; a negative film is refused
+  // at every run's init: a negative film (set by the user) is refused, naming the first atom
+  void check_films(const char *caller)
+  {
+    const double *film = film_->vector_atom;
+    struct {
+      double tag;
+      int rank;
+    } mine = {1e300, comm->me}, first;
+    double bad[2] = {0.0, 0.0};  // value, type
+    for (int k = 0; k < atom->nlocal; ++k) {
+      const bool unset = film[k] <= 0.5 * unset_film();
+      if (unset || (film[k] >= 0.0 && film[k] < 1e300) || atom->tag[k] >= mine.tag) continue;
+      mine.tag = static_cast<double>(atom->tag[k]);
+      bad[0] = film[k];
+      bad[1] = atom->type[k];
+    }
+    MPI_Allreduce(&mine, &first, 1, MPI_DOUBLE_INT, MPI_MINLOC, world);
+    if (first.tag >= 1e300) return;
+    MPI_Bcast(bad, 2, MPI_DOUBLE, first.rank, world);
+    char msg[512];
+    snprintf(msg, sizeof msg,
+             "%s: liquidFilm (fix property/atom, film volume in m^3) must be >= 0, got %g for "
+             "atom %.0f of type %.0f",
+             caller, bad[0], first.tag, bad[1]);
+    error->all(FLERR, msg);
+  }
+
+  // films of atoms not seen before: c V_p (a negative film here is a bug: refused at init)
   void init_films(int nlocal)
   {
     double *film = film_->vector_atom;

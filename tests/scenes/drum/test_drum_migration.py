@@ -78,6 +78,21 @@ def test_resume_prints_the_same_budget(tmp_path):
     shutil.rmtree(src, ignore_errors=True)
 
 
+def test_fast_loop_and_generic_loop_move_the_same_liquid(tmp_path):
+    """The pack's batched contact loop and LIGGGHTS' generic loop (-var fast_loop 0) call the
+    same bookkeeping: byte-identical dumps and budget lines with migration on (one rank)."""
+    runs = {}
+    for fast in ("1", "0"):
+        rundir = tmp_path / f"fast{fast}"
+        text = tr._ok(
+            tr._cmd("drum_wet", rundir, "-var", "liquid_migration", "1", "-var", "fast_loop", fast),
+            tmp_path / f"w{fast}",
+        )
+        runs[fast] = (tr._outputs(rundir), budget(text))
+    assert runs["1"][1] and runs["1"][1] == runs["0"][1]
+    assert runs["1"][0] == runs["0"][0]
+
+
 def test_migration_needs_the_wet_lsd_case(tmp_path):
     # stock wet needs mesh walls (its own refusal otherwise)
     for case, model, walls, message in [

@@ -142,9 +142,9 @@ def read_budget(path: Path) -> list[tuple[int, float, float, float]]:
     ]
 
 
-def assert_budget(path: Path, expected_total: float):
+def assert_budget(path: Path, expected_total: float, min_rows: int = 5):
     rows = read_budget(path)
-    assert len(rows) >= 5
+    assert len(rows) >= min_rows
     for step, films, inbr, total in rows:
         assert total == pytest.approx(expected_total, rel=REL, abs=0.0), step
         assert films + inbr == pytest.approx(total, rel=1e-15)
@@ -204,6 +204,21 @@ def test_bridge_volume_in_history_is_the_sum_of_the_takes(tmp_path):
     assert float(entry[6]) == pytest.approx(formed[2], rel=REL)
     d_rupt = (1.0 + 0.5 * math.radians(THETA)) * formed[2] ** (1.0 / 3.0)  # Lian et al. 1993
     assert float(entry[7]) == pytest.approx(d_rupt, rel=REL)
+
+
+def test_a_large_film_fills_the_bridge_up_to_the_pendular_limit(tmp_path):
+    """Particle 1's film set to 1e-8 m^3 (set property/atom): the takes exceed V_max, the
+    static rule's volume at c = 0.2; both are scaled by V_max / (t_1 + t_2), the rest stays."""
+    f1, f2 = 1e-8, C * vp(R2)
+    run_scene(tmp_path, base_vars(set_film=1, film_value=f1, n_out=10, n_in=0, n_rest=0, every=5))
+    t1, t2 = f1 * phi(R1, R2), f2 * phi(R2, R1)
+    vmax = 0.2 * (vp(R1) * phi(R1, R2) + vp(R2) * phi(R2, R1))
+    assert t1 + t2 > vmax
+    s1, s2 = t1 * vmax / (t1 + t2), t2 * vmax / (t1 + t2)
+    first = read_films(tmp_path / "films.dump")[0]
+    assert first[1] == pytest.approx((f1 - s1, vmax / 2), rel=REL)
+    assert first[2] == pytest.approx((f2 - s2, vmax / 2), rel=REL)
+    assert_budget(tmp_path / "budget.txt", f1 + f2, min_rows=1)
 
 
 def test_three_particles_share_and_reform(tmp_path):

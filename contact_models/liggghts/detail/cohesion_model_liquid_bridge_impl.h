@@ -142,7 +142,7 @@ public:
       ntypes_(0), gamma_(0.0), mu_(0.0), dmin_(0.0), content_(0.0), volume_(0.0),
       range_factor_(1.0), count_(NULL), last_(NULL), counted_passes_(0), off_(false), pass_step_(0),
       pass_count_all_j_(false), pass_nlocal_(0), pass_dt_(0.0), migration_(false), split_p_(3.0),
-      film_(NULL), inbr_(NULL), dv_(NULL), demand_(NULL)
+      film_(NULL), inbr_(NULL), dv_(NULL), demand_(NULL), ledger_(NULL), seen_(NULL)
   {
     static const char *names[H_N] = {"lb_state", "lb_beta",    "lb_slope",    "lb_volume",
                                      "lb_drupt", "lb_fstatic", "lb_fviscous", "lb_step",
@@ -270,7 +270,9 @@ public:
         V = static_volume(sidata.radi, radj, sidata.is_wall);
       } else {
         if (!sidata.computeflag) return;  // a pass that only reports (pair/gran/local) moves none
-        if (h[H_STATE] == 1.0) give_back(sidata, h);  // a stale bridge returns its liquid first
+        // a stale pair bridge returns its liquid first (a wall's was returned when it was not
+        // seen, reconcile_walls)
+        if (h[H_STATE] == 1.0 && !sidata.is_wall) give_back(sidata, h);
         V = take_films(sidata);
       }
       form_bridge(h, V, sidata.radi, radj, sidata.is_wall, sidata.itype, sidata.jtype, sidata.meff);
@@ -293,7 +295,7 @@ public:
     if (d > h[H_DRUPT] || stale(h)) {
       if (migration_) {
         if (!scdata.computeflag) return;  // a pass that only reports (pair/gran/local)
-        give_back(scdata, h);
+        if (!(scdata.is_wall && stale(h))) give_back(scdata, h);
       }
       break_bridge(h);
       if (scdata.contact_flags) *scdata.contact_flags &= ~CONTACT_COHESION_MODEL;
@@ -537,6 +539,8 @@ private:
       error->all(FLERR, msg);
     }
     inbr_ = property_atom("liquidInBridges", "no", "no", "yes", "0.", caller);
+    ledger_ = property_atom("liquidWallLedger", "yes", "no", "no", "0.", caller);
+    seen_ = property_atom("liquidWallSeen", "yes", "no", "no", "0.", caller);
     dv_ = property_atom("liquidFilmChange", "no", "no", "yes", "0.", caller);
     demand_ = property_atom("liquidFilmDemand", "no", "yes", "yes", "0.", caller);
   }
@@ -562,7 +566,9 @@ private:
     }
     film_ = find_property_atom("liquidFilm", caller);
     inbr_ = find_property_atom("liquidInBridges", caller);
-    if (!film_ || !inbr_) {
+    ledger_ = find_property_atom("liquidWallLedger", caller);
+    seen_ = find_property_atom("liquidWallSeen", caller);
+    if (!film_ || !inbr_ || !ledger_ || !seen_) {
       snprintf(msg, sizeof msg,
                "%s (wall): liquid_migration on needs the films of the pair style: "
                "pair_style gran ... cohesion liquid_bridge liquid_migration on",
@@ -659,14 +665,33 @@ private:
     }
   }
 
-  // start of a pair pass: films of new atoms, scratch zeroed, films and Phi to the ghosts
+  // Wall bridges whose contact history LIGGGHTS dropped without a rupture (a mesh triangle left
+  // behind) were not seen in the last step: their liquid (ledger - seen) goes back to the film.
+  // A copied history (seen > ledger) is paid from the film, as far as it holds.
+  void reconcile_walls(int nlocal)
+  {
+    double *film = film_->vector_atom, *led = ledger_->vector_atom, *seen = seen_->vector_atom;
+    for (int k = 0; k < nlocal; ++k) {
+      film[k] = std::max(0.0, film[k] + (led[k] - seen[k]));
+      led[k] = seen[k];
+      seen[k] = 0.0;
+    }
+  }
+
+  // start of a pair pass: films of new atoms, wall bridges reconciled, scratch zeroed (the
+  // liquid in bridges starts from the wall ledger), films and Phi to the ghosts
   void migration_begin()
   {
     const int nlocal = atom->nlocal, nall = nlocal + atom->nghost;
     init_films(nlocal);
     if (off_) return;
+    reconcile_walls(nlocal);
     double *dv = dv_->vector_atom, *dm = demand_->vector_atom, *b = inbr_->vector_atom;
-    for (int k = 0; k < nall; ++k) dv[k] = dm[k] = b[k] = 0.0;
+    const double *led = ledger_->vector_atom;
+    for (int k = 0; k < nall; ++k) {
+      dv[k] = dm[k] = 0.0;
+      b[k] = k < nlocal ? led[k] : 0.0;
+    }
     film_->do_forward_comm();
     sweep_demand();
     if (pass_count_all_j_) demand_->do_reverse_comm();
@@ -710,6 +735,8 @@ private:
       const lm::Formation f =
           lm::form(a, none, lb::shi_mccarthy_wall_volume(data.radi, pendular_content()));
       film[i] -= f.volume;
+      ledger_->vector_atom[i] += f.volume;
+      inbr_->vector_atom[i] += f.volume;
       return f.volume;
     }
     const int j = data.j;
@@ -725,7 +752,8 @@ private:
     return f.volume;
   }
 
-  // a bridge ruptures (or is stale): its liquid back to the films (split r^p; a wall: all)
+  // a bridge ruptures (or a pair bridge is stale): its liquid back to the films (split r^p; a
+  // wall: all)
   template<class Data>
   void give_back(Data &data, const double *h)
   {
@@ -733,6 +761,8 @@ private:
     const int i = data.i;
     if (data.is_wall) {
       film_->vector_atom[i] += V;
+      ledger_->vector_atom[i] -= V;
+      inbr_->vector_atom[i] -= V;
       return;
     }
     const int j = data.j;
@@ -866,7 +896,7 @@ private:
     if (inbr_ && data.computeflag) {
       double *b = inbr_->vector_atom;
       if (wall) {
-        b[data.i] += h[H_VOLUME];
+        seen_->vector_atom[data.i] += h[H_VOLUME];  // (its liquid is in the ledger)
       } else {
         b[data.i] += 0.5 * h[H_VOLUME];
         if (pass_count_all_j_ || data.j < pass_nlocal_) b[data.j] += 0.5 * h[H_VOLUME];
@@ -1005,6 +1035,7 @@ private:
   bool migration_;  // liquid_migration on
   double split_p_;  // liquidRuptureSplit: exponent p of the rupture split
   FixPropertyAtom *film_, *inbr_, *dv_, *demand_;  // liquidFilm, liquidInBridges, scratch
+  FixPropertyAtom *ledger_, *seen_;                // liquidWallLedger, liquidWallSeen
 };
 
 }  // namespace ContactModels

@@ -57,6 +57,20 @@ def test_budget_constant_and_equal_to_the_inserted_liquid(migration_run):
     assert max(r[3] for r in rows) > 0.1 * expected, "no liquid in bridges: nothing migrated"
 
 
+def test_mesh_walls_keep_the_budget(tmp_path):
+    """The drum STL as walls (one rank): a wall bridge belongs to one triangle, and LIGGGHTS
+    drops its history when the particle passes to a triangle that is not coplanar; that liquid
+    goes back to the film (docs/liquid-bridge.md "Liquid migration"), the budget stays."""
+    rundir, _ = do.run_case(
+        "drum_wet", do.PRESET, tmp_path, 1, "lsd", "mesh", extra=("-var", "liquid_migration", "1")
+    )
+    rows = budget((rundir / "log.liggghts").read_text())
+    assert len(rows) >= 10
+    expected = liquid_at_insertion(rundir)
+    for step, _, _, _, total in rows:
+        assert total == pytest.approx(expected, rel=1e-12, abs=0.0), step
+
+
 def test_resume_prints_the_same_budget(tmp_path):
     """One rank: the uninterrupted run, then the same run cut back to its first rotation
     checkpoint and resumed: the same budget lines after the resume point, the same dumps."""

@@ -95,6 +95,7 @@ def base_vars(**kw):
         "set_film": 0,
         "film_value": 0.0,
         "v_drift": 0.0,
+        "unfix_wall": 0,
     }
     v.update(kw)
     return v
@@ -262,6 +263,19 @@ def test_wall_takes_half_of_what_is_left_and_gives_all_back(tmp_path):
     first = films[0]
     assert first[1] == pytest.approx((f1 - t1 - vw, (t1 + t2) / 2 + vw), rel=REL)
     assert first[2] == pytest.approx((f2 - t2, (t1 + t2) / 2), rel=REL)
+    assert_budget(tmp_path / "budget.txt", f1 + f2)
+
+
+def test_a_removed_wall_gives_its_bridges_back(tmp_path):
+    """The wall of the previous scene is unfixed after 10 steps (the pair bridge stays): its
+    bridge is no longer seen and its liquid goes back to particle 1's film (the ledger)."""
+    run_scene(tmp_path, base_vars(wall=1, n_out=10, n_in=0, n_rest=100, every=10, unfix_wall=1))
+    films = read_films(tmp_path / "films.dump")
+    f1, f2 = C * vp(R1), C * vp(R2)
+    t1, t2 = f1 * phi(R1, R2), f2 * phi(R2, R1)
+    last = films[max(films)]
+    assert last[1] == pytest.approx((f1 - t1, (t1 + t2) / 2), rel=REL)
+    assert last[2] == pytest.approx((f2 - t2, (t1 + t2) / 2), rel=REL)
     assert_budget(tmp_path / "budget.txt", f1 + f2)
 
 

@@ -265,20 +265,31 @@ public:
     double *h = &sidata.contact_history[h0_];
     const double radj = sidata.is_wall ? 0.0 : sidata.radj;
     if (h[H_STATE] != 1.0 || stale(h)) {
-      double V;
       if (!migration_) {
-        V = static_volume(sidata.radi, radj, sidata.is_wall);
+        form_bridge(h, static_volume(sidata.radi, radj, sidata.is_wall), sidata.radi, radj,
+                    sidata.is_wall, sidata.itype, sidata.jtype, sidata.meff);
       } else {
         if (!sidata.computeflag) return;  // a pass that only reports (pair/gran/local) moves none
-        // a stale pair bridge returns its liquid first (a wall's was returned when it was not
-        // seen, reconcile_walls)
-        if (h[H_STATE] == 1.0 && !sidata.is_wall) give_back(sidata, h);
-        V = take_films(sidata);
+        form_from_films(h, sidata.i, sidata.j, sidata.radi, radj, sidata.is_wall, sidata.itype,
+                        sidata.jtype, sidata.meff);
       }
-      form_bridge(h, V, sidata.radi, radj, sidata.is_wall, sidata.itype, sidata.jtype, sidata.meff);
     }
     apply(sidata, h, sidata.radi, radj, 0.0, sidata.vn, sidata.en[0], sidata.en[1], sidata.en[2],
           i_forces, j_forces);
+  }
+
+  // with migration: a bridge forms from the two films (false: a pass that only reports, such as
+  // pair/gran/local, moves no liquid and forms none); out of line, so that the static film's
+  // contact stays small where the contact loops inline it
+  // with migration: a bridge forms from the two films (a stale pair bridge returns its liquid
+  // first; a wall's was returned when it was not seen, reconcile_walls). Out of line and on
+  // plain values, so that the static film's contact stays small where the contact loops inline
+  // it
+  __attribute__((noinline)) void form_from_films(double *h, int i, int j, double ri, double rj,
+                                                 bool wall, int itype, int jtype, double meff)
+  {
+    if (h[H_STATE] == 1.0 && !wall) give_back(i, j, ri, rj, wall, h[H_VOLUME]);
+    form_bridge(h, take_films(i, j, ri, rj, wall), ri, rj, wall, itype, jtype, meff);
   }
 
   template<class Data>
@@ -295,7 +306,8 @@ public:
     if (d > h[H_DRUPT] || stale(h)) {
       if (migration_) {
         if (!scdata.computeflag) return;  // a pass that only reports (pair/gran/local)
-        if (!(scdata.is_wall && stale(h))) give_back(scdata, h);
+        if (!(scdata.is_wall && stale(h)))
+          give_back(scdata.i, scdata.j, scdata.radi, radj, scdata.is_wall, h[H_VOLUME]);
       }
       break_bridge(h);
       if (scdata.contact_flags) *scdata.contact_flags &= ~CONTACT_COHESION_MODEL;
@@ -722,25 +734,22 @@ private:
   // a bridge forms: its volume from the two films (pair: the takes go to liquidFilmChange, in
   // tag order so that both processes of a pair across a boundary decide alike; wall: after the
   // pair pass, straight from the film)
-  template<class Data>
-  double take_films(Data &data)
+  __attribute__((noinline)) double take_films(int i, int j, double ri, double rj, bool wall)
   {
     namespace lm = wetdem::liquid_migration;
     namespace lb = wetdem::liquid_bridge;
     double *film = film_->vector_atom;
-    const int i = data.i;
-    if (data.is_wall) {
-      const lm::FilmSide a = {film[i], lm::film_fraction(data.radi, 0.0), 1.0};
+    if (wall) {
+      const lm::FilmSide a = {film[i], lm::film_fraction(ri, 0.0), 1.0};
       const lm::FilmSide none = {0.0, 0.0, 0.0};
       const lm::Formation f =
-          lm::form(a, none, lb::shi_mccarthy_wall_volume(data.radi, pendular_content()));
+          lm::form(a, none, lb::shi_mccarthy_wall_volume(ri, pendular_content()));
       film[i] -= f.volume;
       ledger_->vector_atom[i] += f.volume;
       inbr_->vector_atom[i] += f.volume;
       return f.volume;
     }
-    const int j = data.j;
-    const double ri = data.radi, rj = data.radj, *dm = demand_->vector_atom;
+    const double *dm = demand_->vector_atom;
     const lm::FilmSide si = {film[i], lm::film_fraction(ri, 1.0 / rj), dm[i]};
     const lm::FilmSide sj = {film[j], lm::film_fraction(rj, 1.0 / ri), dm[j]};
     const double vmax = lb::shi_mccarthy_pair_volume(ri, rj, pendular_content());
@@ -754,22 +763,18 @@ private:
 
   // a bridge ruptures (or a pair bridge is stale): its liquid back to the films (split r^p; a
   // wall: all)
-  template<class Data>
-  void give_back(Data &data, const double *h)
+  __attribute__((noinline)) void give_back(int i, int j, double ri, double rj, bool wall, double V)
   {
-    const double V = h[H_VOLUME];
-    const int i = data.i;
-    if (data.is_wall) {
+    if (wall) {
       film_->vector_atom[i] += V;
       ledger_->vector_atom[i] -= V;
       inbr_->vector_atom[i] -= V;
       return;
     }
-    const int j = data.j;
     const bool i_first = atom->tag[i] < atom->tag[j];
     const wetdem::liquid_migration::Rupture r =
-        i_first ? wetdem::liquid_migration::rupture(V, data.radi, data.radj, split_p_)
-                : wetdem::liquid_migration::rupture(V, data.radj, data.radi, split_p_);
+        i_first ? wetdem::liquid_migration::rupture(V, ri, rj, split_p_)
+                : wetdem::liquid_migration::rupture(V, rj, ri, split_p_);
     double *dv = dv_->vector_atom;
     dv[i] += i_first ? r.give_a : r.give_b;
     if (pass_count_all_j_ || j < pass_nlocal_) dv[j] += i_first ? r.give_b : r.give_a;

@@ -38,16 +38,14 @@ import numpy as np
 from drumpost.atomic import atomic_open, atomic_path, write_text_atomic
 from drumpost.errors import DrumpostError
 from drumpost.plateau import PlateauWindow
-from drumpost.stats import chi2_sf, mean_se, t_quantile, wls_line
+from drumpost.stats import mean_se
 
 from .casevars import case_float
 from .config import Setting, Study, load_study
 from .findings import out_dir
+from .scalefit import CHOSEN, MEASURES, MODELS, TARGET_D, model_x, scale_fits
 
-TARGET_D = 0.5  # [m] the paper's drum
-ALPHA = 0.05  # 95 % interval, consistency p-value limit
 CASES = ("dry", "wet")
-NO_EXTRAPOLATION = "the trend does not allow an extrapolation to 500 mm"
 
 # (key, meaning) of every column of trend.csv and the rows of trend.json; the unit in brackets
 COLUMNS: tuple[tuple[str, str], ...] = (
@@ -91,6 +89,7 @@ COLUMNS: tuple[tuple[str, str], ...] = (
     ("bridge / contact force [-]", "mean bridge force / mean contact force, mean over members"),
     ("bridge / contact force SE [-]", "its standard error over members"),
     ("m_s g [N]", "small bead weight: density pi/6 d_small^3 gravity of the cases"),
+    ("d_large [mm]", "large bead diameter of the cases (the scale models' d_large / D)"),
 )
 
 
@@ -132,13 +131,15 @@ def parse_source(text: str, config: Path) -> Source:
     return Source(study, found[0], True)
 
 
+def case_value(study: Study, name: str) -> float:
+    """A case variable of the study: its vars, else the case files (studies.casevars, the
+    study's preset first)."""
+    return float(study.vars[name]) if name in study.vars else case_float(name, study.preset)
+
+
 def small_weight(study: Study) -> float:
-    """m_s g [N] of the study's cases: d_small, density and gravity from the case files
-    (benchkit.casevars, the study's preset first), a study's vars override them."""
-    v = {
-        k: float(study.vars[k]) if k in study.vars else case_float(k, study.preset)
-        for k in ("d_small", "density", "gravity")
-    }
+    """m_s g [N] of the study's cases: density pi/6 d_small^3 gravity (:func:`case_value`)."""
+    v = {k: case_value(study, k) for k in ("d_small", "density", "gravity")}
     return v["density"] * math.pi / 6.0 * v["d_small"] ** 3 * v["gravity"]
 
 
@@ -276,75 +277,8 @@ def case_row(src: Source, case: str, results: Path) -> dict:
     weight = small_weight(src.study)
     _force_columns(row, case, names, read_csv(folder, "force_stats.csv", src), weight)
     row["m_s g [N]"] = weight
+    row["d_large [mm]"] = 1000.0 * case_value(src.study, "d_large")
     return {**{k: row[k] for k, _ in COLUMNS}, "member values": row["member values"]}
-
-
-def _unfittable(r: dict) -> str | None:
-    """Why a row cannot enter the fit, None if it can: it needs a steady S (the stage rule's
-    steady state reached) with a positive finite SE of an ensemble; one run's SE is that of its
-    time average, which leaves out the spread between insertion seeds and would overweight it."""
-    S, se = r["S_ss [-]"], r["S_ss SE [-]"]
-    if not (r["S_ss steady"] and np.isfinite(S) and np.isfinite(se) and se > 0):
-        return "no steady S with an SE"
-    if r["S_ss SE kind"] != "ensemble":
-        return "one run per case, its SE without the spread between insertion seeds"
-    return None
-
-
-def extrapolation(rows: list[dict], case: str) -> dict:
-    """The verdict on S_ss(500 mm) of one case over the rows' scales (module docstring); rows
-    that cannot enter the fit are left out and named with the reason."""
-    rs = [(r, _unfittable(r)) for r in rows if r["case"] == case]
-    out = _verdict([r for r, why in rs if why is None], case)
-    left = [f"{r['study']} ({r['D [mm]']:g} mm: {why})" for r, why in rs if why]
-    if left:
-        out["left out"] = left
-        out["sentence"] += f"; left out: {', '.join(left)}"
-    return out
-
-
-def _verdict(ok: list[dict], case: str) -> dict:
-    D = np.array([r["D [mm]"] for r in ok]) / 1000.0
-    scales = sorted({float(d) for d in 1000.0 * D})
-    out: dict = {"case": case, "scales [mm]": scales, "points": len(ok), "allowed": False}
-    if len(scales) < 3:
-        listed = ", ".join(f"{s:g}" for s in scales) or "none"
-        return _refuse(out, f"fewer than 3 scales ({len(scales)}: {listed} mm)")
-    S = np.array([r["S_ss [-]"] for r in ok])
-    se = np.array([r["S_ss SE [-]"] for r in ok])
-    beta, cov, chi2 = wls_line(np.log(D), S, se)
-    dof = len(ok) - 2
-    t = t_quantile(1.0 - ALPHA / 2, dof)
-    slope_se = math.sqrt(cov[1, 1])
-    p = chi2_sf(chi2, dof)
-    out.update(slope=float(beta[1]), slope_se=slope_se, intercept=float(beta[0]))
-    out.update(chi2=chi2, dof=dof, p_value=p, t975=t, covariance=cov.tolist())
-    if p < ALPHA:
-        return _refuse(out, f"scales inconsistent: chi²/dof = {chi2 / dof:.2f}, p = {p:.2g}")
-    if not abs(beta[1]) > t * slope_se:
-        return _refuse(
-            out,
-            f"slope not resolved: slope {beta[1]:+.3g} ± {slope_se:.2g} per ln D "
-            f"(|slope| <= t·SE = {t * slope_se:.2g})",
-        )
-    x0 = np.array([1.0, math.log(TARGET_D)])
-    pred, pred_se = float(x0 @ beta), math.sqrt(float(x0 @ cov @ x0))
-    factor = 1000.0 * TARGET_D / max(scales)
-    out.update(allowed=True, prediction=pred, prediction_se=pred_se, factor=factor)
-    out.update(ci95_low=pred - t * pred_se, ci95_high=pred + t * pred_se)
-    out["sentence"] = (
-        f"S_ss(500 mm) = {pred:.3f}, 95 % CI [{pred - t * pred_se:.3f}, {pred + t * pred_se:.3f}] "
-        f"(slope {beta[1]:+.3g} ± {slope_se:.2g} per ln D, chi²/dof = {chi2 / dof:.2f}, "
-        f"p = {p:.2g}); this extrapolates by a factor of {factor:.3g} in D beyond the largest "
-        f"scale ({max(scales):g} mm)"
-    )
-    return out
-
-
-def _refuse(out: dict, reason: str) -> dict:
-    out["reason"] = reason
-    out["sentence"] = f"{NO_EXTRAPOLATION}: {reason}"
-    return out
 
 
 def _notes(rows: list[dict]) -> list[str]:
@@ -398,15 +332,50 @@ def build(specs: list[str], config: Path, results: Path) -> dict:
         ],
         "columns": dict(COLUMNS),
         "rows": rows,
-        "extrapolation": {
-            c: extrapolation(rows, c) for c in CASES if any(r["case"] == c for r in rows)
-        },
+        "scale fits": scale_fits(rows),
         "notes": _notes(rows),
     }
 
 
+# (column of trend_fit.csv, key of a fit of trend.json "scale fits")
+FIT_COLUMNS = (
+    ("measure", "measure"), ("model", "model"), ("scales [mm]", "scales [mm]"),
+    ("points", "points"), ("allowed", "allowed"), ("a", "intercept"), ("a SE", "intercept_se"),
+    ("b", "slope"), ("b SE", "slope_se"), ("chi2", "chi2"), ("dof", "dof"),
+    ("p", "p_value"), ("q975", "q975"), ("at 500 mm", "prediction"),
+    ("at 500 mm SE", "prediction_se"), ("95 % low", "ci95_low"), ("95 % high", "ci95_high"),
+    ("sentence", "sentence"), ("left out", "left out"),
+)  # fmt: skip
+# (column of trend_backtest.csv, key of a backtest of trend.json "scale fits")
+BACKTEST_COLUMNS = (
+    ("measure", "measure"), ("model", "model"), ("target [mm]", "target [mm]"),
+    ("target study", "target study"), ("target one run", "one_run"), ("from [mm]", "from [mm]"),
+    ("points", "points"), ("dof", "dof"), ("q975", "q975"), ("predicted", "predicted"),
+    ("predicted SE", "predicted_se"), ("measured", "measured"), ("measured SE", "measured_se"),
+    ("difference", "difference"), ("difference SE", "difference_se"), ("z", "z"),
+    ("verdict", "verdict"),
+)  # fmt: skip
+
+
+def _csv_cell(v) -> str:
+    if isinstance(v, float):
+        return f"{v:.6g}"
+    if isinstance(v, list):
+        return "+".join(f"{x:g}" if isinstance(x, float) else str(x) for x in v)
+    return "" if v is None else str(v)
+
+
+def _write_csv(path: Path, columns, rows: list[dict]) -> None:
+    with atomic_open(path, "w", newline="") as fh:
+        w = csv.writer(fh, lineterminator="\n")
+        w.writerow([c for c, _ in columns])
+        for r in rows:
+            w.writerow([_csv_cell(r.get(k)) for _, k in columns])
+
+
 def write(doc: dict, out: Path) -> None:
-    """trend.csv (the rows) and trend.json (everything) in out/."""
+    """trend.csv (the rows), trend_fit.csv (the fits), trend_backtest.csv (the backtests) and
+    trend.json (everything) in out/."""
     out.mkdir(parents=True, exist_ok=True)
     keys = [k for k, _ in COLUMNS]
     with atomic_open(out / "trend.csv", "w", newline="") as fh:
@@ -416,6 +385,9 @@ def write(doc: dict, out: Path) -> None:
             w.writerow(
                 {k: (f"{v:.6g}" if isinstance(v, float) else v) for k, v in r.items() if k in keys}
             )
+    fits = doc["scale fits"]
+    _write_csv(out / "trend_fit.csv", FIT_COLUMNS, fits["fits"])
+    _write_csv(out / "trend_backtest.csv", BACKTEST_COLUMNS, fits["backtests"])
     text = json.dumps(json_ready(doc), indent=1, ensure_ascii=False)
     write_text_atomic(out / "trend.json", text + "\n")
 
@@ -475,23 +447,89 @@ def _table_rows(r: dict) -> tuple[str, str]:
     return _line(seg), _line(force)
 
 
+def _g(v: float | None, spec: str = ".3g") -> str:
+    return "-" if v is None or not math.isfinite(v) else format(v, spec)
+
+
+def _fit_lines(fits: dict) -> list[str]:
+    """The fits' table: per measure the chosen model's row, then the alternative's."""
+    head = (
+        "measure", "model", "ensemble scales [mm]", "a", "b", "chi²/dof (p)",
+        "at 500 mm [95 % interval]", "verdict",
+    )  # fmt: skip
+    out = [_line(head), _line(["---"] * len(head))]
+    for v in fits["fits"]:
+        fitted = v.get("slope") is not None
+        chi = f"{v['chi2'] / v['dof']:.2f} ({v['p_value']:.2g})" if fitted else "-"
+        pred = (
+            f"{v['prediction']:.3g} [{v['ci95_low']:.3g}, {v['ci95_high']:.3g}]"
+            if v["allowed"]
+            else "-"
+        )
+        verdict = "predicted" if v["allowed"] else v["reason"]
+        if v["allowed"] and not v["slope_resolved"]:
+            verdict += ", slope not resolved"
+        out.append(_line((
+            v["label"], v["model"], ", ".join(f"{s:g}" for s in v["scales [mm]"]) or "none",
+            pm(v.get("intercept"), v.get("intercept_se")) if fitted else "-",
+            pm(v.get("slope"), v.get("slope_se")) if fitted else "-", chi, pred, verdict,
+        )))  # fmt: skip
+    return out
+
+
+def _backtest_lines(fits: dict) -> list[str]:
+    head = (
+        "measure", "model", "target [mm] (study)", "from [mm]", "predicted ± SE (q)",
+        "measured ± SE", "difference ± SE", "z", "verdict",
+    )  # fmt: skip
+    out = [_line(head), _line(["---"] * len(head))]
+    for b in fits["backtests"]:
+        has = b.get("predicted") is not None
+        out.append(_line((
+            b["label"], b["model"], f"{b['target [mm]']:g} ({b['target study']})",
+            " + ".join(f"{s:g}" for s in b["from [mm]"]),
+            f"{pm(b['predicted'], b['predicted_se'])} ({b['q975']:.3g})" if has else "-",
+            pm(b["measured"], b["measured_se"]),
+            pm(b["difference"], b["difference_se"]) if has else "-",
+            _g(b.get("z"), "+.2f"), b["verdict"],
+        )))  # fmt: skip
+    return out
+
+
+def _left_out(fits: dict) -> list[str]:
+    """The scales left out of the fits, once per measure."""
+    seen: dict[str, str] = {}
+    for v in fits["fits"]:
+        if v.get("left out"):
+            seen.setdefault(v["label"], ", ".join(v["left out"]))
+    return [f"- {label}: {text}." for label, text in seen.items()]
+
+
 def markdown(doc: dict) -> str:
-    """Two tables (segregation and pattern; forces) of trend.json, the extrapolation verdicts
-    and the notes."""
+    """Two tables (segregation and pattern; forces) of trend.json, the fits at 500 mm, the
+    backtests and the notes."""
     t1 = [_line(_HEAD1), _line(["---"] * len(_HEAD1))]
     t2 = [_line(_HEAD2), _line(["---"] * len(_HEAD2))]
     for r in sorted(doc["rows"], key=lambda r: (r["D [mm]"], r["case"])):
         a, b = _table_rows(r)
         t1.append(a)
         t2.append(b)
-    verdicts = [f"- {c}: {v['sentence']}." for c, v in doc["extrapolation"].items()]
+    fits = doc["scale fits"]
+    body = [*t1, "", *t2, "", f"Fits y = a + b x, x = {MODELS[fits['model']]} (chosen) or "]
+    body[-1] += f"{', '.join(MODELS[m] for m in MODELS if m != fits['model'])}:"
+    body += ["", *_fit_lines(fits), ""]
+    left = _left_out(fits)
+    if left:
+        body += ["Left out of the fits:", "", *left, ""]
+    body += ["Backtests: each scale predicted from the smaller ensemble scales only:", ""]
+    body += _backtest_lines(fits) if fits["backtests"] else ["(none: no scale above two ensembles)"]
     notes = [f"- {n[0].upper()}{n[1:]}." for n in doc["notes"]]
     weights = ", ".join(sorted({f"{r['m_s g [N]']:.3e}" for r in doc["rows"]}))
     tail = [
         f"*`{doc['command']}`; mean ± SE over the members (steady S: the plateau's SE, "
-        f"plateaus.csv); n/a: one member or no data; m_s g = {weights} N.*"
+        f"plateaus.csv); n/a: one member or no data; m_s g = {weights} N; q: the prediction's "
+        "97.5 % quantile (t at the fit's dof, 1.96 for two points).*"
     ]
-    body = [*t1, "", *t2, "", "Steady S at 500 mm:", "", *verdicts]
     return "\n".join(body + (["", "Notes:", "", *notes] if notes else []) + [""] + tail)
 
 
@@ -553,32 +591,46 @@ def _measure_panel(ax, rows: list[dict], panel: tuple[str, str, str], colours: d
 def _fit_band(ax, v: dict, colour: str) -> None:
     """The fitted line from the smallest scale to 500 mm, its 95 % band and the prediction."""
     d = np.geomspace(min(v["scales [mm]"]), 1000.0 * TARGET_D, 100) / 1000.0
-    X = np.column_stack([np.ones_like(d), np.log(d)])
+    x = model_x(v["model"], d, np.full_like(d, v["d_large [mm]"] / 1000.0))
+    X = np.column_stack([np.ones_like(x), x])
     y = X @ np.array([v["intercept"], v["slope"]])
-    half = v["t975"] * np.sqrt(np.einsum("ij,jk,ik->i", X, np.array(v["covariance"]), X))
+    half = v["q975"] * np.sqrt(np.einsum("ij,jk,ik->i", X, np.array(v["covariance"]), X))
     ax.plot(1000.0 * d, y, "--", color=colour, lw=1.2)
     ax.fill_between(1000.0 * d, y - half, y + half, color=colour, alpha=0.15, lw=0)
     err = [[v["prediction"] - v["ci95_low"]], [v["ci95_high"] - v["prediction"]]]
     ax.errorbar([1000.0 * TARGET_D], [v["prediction"]], yerr=err, fmt="s", color=colour, capsize=5)
 
 
+def _panel_fits(doc: dict, key: str) -> dict[str, dict]:
+    """case -> the chosen model's fit of the panel's measure, where it predicts 500 mm."""
+    by = {(k, c): m for m, _, k, c in MEASURES}
+    return {
+        c: v
+        for v in doc["scale fits"]["fits"]
+        for c in CASES
+        if v["model"] == CHOSEN and v["allowed"] and by.get((key, c)) == v["measure"]
+    }
+
+
 def _verdict_title(doc: dict) -> str:
-    """One line per distinct verdict of the steady-S extrapolation."""
+    """One line per distinct verdict of the steady S at 500 mm (the chosen model)."""
     by: dict[str, list[str]] = {}
-    for case, v in doc["extrapolation"].items():
+    for v in doc["scale fits"]["fits"]:
+        if v["model"] != CHOSEN or v["measure"] not in ("S dry", "S wet"):
+            continue
         text = (
-            f"S(500 mm) = {v['prediction']:.3f}, 95 % CI [{v['ci95_low']:.3f}, "
+            f"S(500 mm) = {v['prediction']:.3f}, 95 % [{v['ci95_low']:.3f}, "
             f"{v['ci95_high']:.3f}] (x{v['factor']:.3g} in D)"
             if v["allowed"]
-            else f"no extrapolation to 500 mm: {v['reason']}"
+            else f"no prediction at 500 mm: {v['reason']}"
         )
-        by.setdefault(text, []).append(case)
+        by.setdefault(text, []).append(v["measure"].split()[1])
     return "\n".join(f"{', '.join(cases)}: {text}" for text, cases in by.items())
 
 
 def figure(doc: dict, path: Path) -> None:
-    """The measures of PANELS against D (log axis, ticks at the scales); the steady S with the
-    extrapolation where allowed."""
+    """The measures of PANELS against D (log axis, ticks at the scales); the fits of the chosen
+    model with their 95 % band to 500 mm where they predict it."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -586,17 +638,16 @@ def figure(doc: dict, path: Path) -> None:
 
     from drumpost.plots import RUN_COLOURS
 
-    colours = {c: RUN_COLOURS[c] for c in CASES if c in doc["extrapolation"]}
+    colours = {c: RUN_COLOURS[c] for c in CASES if any(r["case"] == c for r in doc["rows"])}
     ticks = sorted({r["D [mm]"] for r in doc["rows"]})
-    if any(v["allowed"] for v in doc["extrapolation"].values()):
+    if any(_panel_fits(doc, key) for key, _, _ in PANELS):
         ticks.append(1000.0 * TARGET_D)
     fig, axes = plt.subplots(2, 3, figsize=(14, 8.4))
     for ax, panel in zip(axes.flat, PANELS):
         _measure_panel(ax, doc["rows"], panel, colours)
         _d_axis(ax, ticks)
-    for case, v in doc["extrapolation"].items():
-        if v["allowed"]:
-            _fit_band(axes[0, 0], v, colours[case])
+        for case, v in _panel_fits(doc, panel[0]).items():
+            _fit_band(ax, v, colours[case])
     axes[0, 0].set_title(_verdict_title(doc), fontsize=8)
     axes[0, 0].legend(fontsize=8)
     studies = ", ".join(

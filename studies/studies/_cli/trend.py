@@ -41,9 +41,17 @@ def run(a: argparse.Namespace) -> int:
         doc = trend.run(a.inputs, a.config, a.results, out, fig)
     except trend.TrendError as e:
         raise StudyError(str(e)) from None
-    for case, v in doc["extrapolation"].items():
-        print(f"{case}: {v['sentence']}")
-    print(f"trend of {len(doc['rows'])} rows: {out / 'trend.csv'}, {out / 'trend.json'}")
+    fits = doc["scale fits"]
+    for v in fits["fits"]:
+        if v["model"] == fits["model"]:
+            print(f"{v['label']}: {v['sentence']}")
+    for b in fits["backtests"]:
+        if b["model"] == fits["model"]:
+            print(f"backtest {b['label']} at {b['target [mm]']:g} mm: {b['verdict']}")
+    print(
+        f"trend of {len(doc['rows'])} rows: {out / 'trend.csv'}, {out / 'trend_fit.csv'}, "
+        f"{out / 'trend_backtest.csv'}, {out / 'trend.json'}"
+    )
     if fig is not None:
         print(f"figure: {fig}")
     return 0

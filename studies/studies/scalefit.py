@@ -169,8 +169,10 @@ def at_target(ps: list[dict], model: str) -> dict:
     and consistent scales, else the reason."""
     scales = sorted({1000.0 * p["D"] for p in ps})
     out: dict = {"model": model, "scales [mm]": scales, "points": len(ps), "allowed": False}
+    if not scales:
+        return _refuse(out, "no ensemble scale")
     if len(scales) < 3:
-        listed = ", ".join(f"{s:g}" for s in scales) or "none"
+        listed = ", ".join(f"{s:g}" for s in scales)
         return _refuse(out, f"fewer than 3 ensemble scales ({len(scales)}: {listed} mm)")
     f = fit_line(*_arrays(ps, model))
     se_a, se_b = np.sqrt(np.diag(f.cov))

@@ -1,6 +1,6 @@
 """The paper's measures against drum size: one row per study x case from the study's findings
-folder (`studies findings`), and the weighted fit of the steady S on ln D that decides
-whether the scales allow an extrapolation to the paper's 500 mm drum.
+folder (`studies findings`), and the weighted fits over the scales that predict the paper's
+500 mm drum where the scales allow it.
 
 Per case and scale: steady S ± SE and its window (plateaus.csv: the SE of the ensemble mean, or
 for one member the SE of its time average); time to steady state = start of each member's own
@@ -11,16 +11,16 @@ mean and max contact force in units of the small bead's weight m_s g, and for we
 particle and mean bridge force / mean contact force (force_stats.csv; bridge measures only from
 complete bridge lists). Member-spread SEs of a single member are NaN ("n/a").
 
-Extrapolation of steady S to D = 500 mm, per case: weighted least squares S = a + b ln D over
-the scales (weights 1 / SE^2, parameter covariance from the SEs), dof = points - 2; a scale of
-one run per case is left out of the fit (its SE is its time average's and leaves out the spread
-between insertion seeds, so its weight would be too large) and named. Allowed only
-with >= 3 scales, consistent scales (chi^2 p-value >= 0.05; checked first, since an inconsistent
-fit's SEs are too small) and a resolved slope (|b| > t_0.975,dof SE_b); then the prediction with
-its 95 % interval (t_0.975,dof). Otherwise the verdict names the reason.
+Scale fits (studies.scalefit, one rule for every measure): steady S dry and wet, their gap
+S_wet - S_dry, the time to steady state and the core contrast per case and wet - dry, each a
+weighted line y = a + b d_large / D over the ensemble scales (the alternative y = a + b ln D
+beside it), the 95 % interval at 500 mm from >= 3 consistent scales, and the backtests: each
+scale above two ensemble scales predicted from the smaller ones and compared with its
+measurement. A scale of one run per case stays out of the fits and is named.
 
-Outputs: trend.csv (one row per study x case, each column named with its unit) and trend.json
-(the rows, the verdicts, notes and the command) in studies/results/trend/, the
+Outputs: trend.csv (one row per study x case, each column named with its unit),
+trend_fit.csv (the fits), trend_backtest.csv (the backtests) and trend.json (the rows, the fits,
+the backtests, notes and the command) in studies/results/trend/, the
 figure docs/figures/scale_trend.png; docs/findings.md shows the table (benchmarks/tables.py,
 region findings-trend).
 """

@@ -1,8 +1,7 @@
-"""The scale trend (studies/studies/trend.py, `studies trend`) on synthetic findings
-folders written here: per scale a few members whose steady S follow S = a + b ln D plus a small
-known offset, so the weighted fit, its verdict and the 95 % interval are known independently
-(numpy's weighted polyfit with the unscaled covariance, scipy's t and chi^2); the time to steady
-state from window strings computed by hand; a missing input is a one-line error naming the
+"""The scale trend's rows (studies/studies/trend.py, `studies trend`) on synthetic findings
+folders written here (the helpers also serve test_trend_scale_fit.py and the compare tests): the
+time to steady state from window strings computed by hand, forces in units of the small bead's
+weight, a one-member scale with its own SE; a missing input is a one-line error naming the
 command that makes it."""
 
 from __future__ import annotations
@@ -15,7 +14,6 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from scipy import stats
 
 from studies import trend
 from studies._cli import main as studies_main
@@ -60,10 +58,12 @@ def write_findings(
     means: dict[str, np.ndarray],
     windows: dict[str, list[str]] | None = None,
     force_n: float = 3.0,
+    core: dict[str, np.ndarray] | None = None,
 ) -> Path:
     """A findings folder with one plateaus.csv row per case (mean and SE of the given member
     means), members.csv (each member's window), pattern.csv and force_stats.csv (mean contact
-    force force_n x m_s g, bridge force half of it)."""
+    force force_n x m_s g, bridge force half of it; core contrast 0.5 or the given member
+    values)."""
     folder = results / study / f"findings_{SETTING}"
     folder.mkdir(parents=True)
     plateaus, members, patterns, forces = [], [], [], []
@@ -84,7 +84,7 @@ def write_findings(
             )
             patterns.append(
                 {"label": name, "pattern": "moon", "dominant_amplitude": 0.1 + 0.01 * j}
-                | {"core_contrast": 0.5}
+                | {"core_contrast": core[case][j] if core else 0.5}
             )
             forces.append(
                 {"label": name, "bridges_complete": case == "wet", "bridges_per_particle": 4.0}
@@ -109,82 +109,6 @@ def series(tmp_path: Path, scales_mm: list[float], centres: list[float], spread:
         write_findings(results, f"s{d:g}", {"dry": m, "wet": m - 0.05})
     specs = [f"s{d:g}" for d in scales_mm]
     return trend.build(specs, config, results), config, results
-
-
-def independent_fit(scales_mm: list[float], means: list[float], se: list[float]):
-    """Slope, its SE, chi^2 p-value and the 500 mm prediction with its 95 % half-width."""
-    x = np.log(np.array(scales_mm) / 1000.0)
-    w = 1.0 / np.array(se)
-    coef, cov = np.polyfit(x, means, 1, w=w, cov="unscaled")
-    dof = len(x) - 2
-    chi2 = float(np.sum(((np.polyval(coef, x) - means) * w) ** 2))
-    x0 = np.array([math.log(0.5), 1.0])
-    t = stats.t.ppf(0.975, dof)
-    return (
-        coef[0],
-        math.sqrt(cov[0, 0]),
-        stats.chi2.sf(chi2, dof),
-        x0 @ coef,
-        t * math.sqrt(x0 @ cov @ x0),
-        t,
-    )
-
-
-A, B = 0.20, -0.04
-SCALES = [40.0, 60.0, 100.0, 200.0]
-OFFSETS = [0.5, -0.5, -0.5, 0.5]  # small known noise of the scale means, in SEs
-
-
-def test_a_line_with_small_noise_extrapolates_and_its_interval_holds_the_truth(tmp_path: Path):
-    centres = [A + B * math.log(d / 1000.0) + o * SE for d, o in zip(SCALES, OFFSETS)]
-    doc, _, _ = series(tmp_path, SCALES, centres)
-    v = doc["extrapolation"]["dry"]
-    slope, slope_se, p, pred, half, _ = independent_fit(SCALES, centres, [SE] * 4)
-    assert v["allowed"], v["sentence"]
-    assert v["slope"] == pytest.approx(slope, rel=1e-9)
-    assert v["slope_se"] == pytest.approx(slope_se, rel=1e-9)
-    assert v["p_value"] == pytest.approx(p, rel=1e-9)
-    assert v["prediction"] == pytest.approx(pred, rel=1e-9)
-    assert v["ci95_high"] - v["prediction"] == pytest.approx(half, rel=1e-9)
-    truth = A + B * math.log(0.5)
-    assert v["ci95_low"] < truth < v["ci95_high"]
-    assert "factor of 2.5 in D" in v["sentence"]
-    wet = doc["extrapolation"]["wet"]
-    assert wet["allowed"] and wet["prediction"] == pytest.approx(pred - 0.05, rel=1e-9)
-
-
-def test_a_flat_series_with_noise_has_an_unresolved_slope(tmp_path: Path):
-    centres = [0.3 + o * SE for o in OFFSETS]
-    doc, _, _ = series(tmp_path, SCALES, centres)
-    slope, slope_se, p, *_, t = independent_fit(SCALES, centres, [SE] * 4)
-    assert p >= 0.05 and abs(slope) <= t * slope_se  # the independent verdict
-    v = doc["extrapolation"]["dry"]
-    assert not v["allowed"]
-    assert v["sentence"].startswith(
-        "the trend does not allow an extrapolation to 500 mm: slope not resolved: slope "
-    )
-    assert f"± {slope_se:.2g} per ln D" in v["sentence"]
-
-
-def test_two_scales_are_too_few(tmp_path: Path):
-    doc, _, _ = series(tmp_path, [40.0, 60.0], [0.28, 0.35])
-    for case in ("dry", "wet"):
-        assert doc["extrapolation"][case]["sentence"] == (
-            "the trend does not allow an extrapolation to 500 mm: "
-            "fewer than 3 scales (2: 40, 60 mm)"
-        )
-
-
-def test_scattered_scales_with_tiny_errors_are_inconsistent(tmp_path: Path):
-    centres = [0.30, 0.36, 0.28, 0.34]
-    doc, _, _ = series(tmp_path, SCALES, centres, spread=1e-4)
-    se = 1e-4 * float(np.std(SPREAD, ddof=1)) / 2.0
-    _, _, p, *_ = independent_fit(SCALES, centres, [se] * 4)
-    assert p < 0.05
-    v = doc["extrapolation"]["dry"]
-    assert not v["allowed"]
-    assert "scales inconsistent: chi²/dof = " in v["sentence"]
-    assert v["p_value"] == pytest.approx(p, rel=1e-6, abs=1e-300)
 
 
 def test_time_to_steady_state_is_the_mean_of_the_members_window_starts(tmp_path: Path):
@@ -234,7 +158,8 @@ def test_one_member_per_case_keeps_the_runs_own_se_and_shows_na(tmp_path: Path):
     assert doc["rows"][0]["t_ss SE [rev]"] is None
     md = trend.markdown(doc)
     assert "| 0.3000 ± " in md and "1.00 ± n/a (1)" in md
-    assert "the trend does not allow an extrapolation to 500 mm: fewer than 3 scales" in md
+    assert "no prediction at 500 mm: no ensemble scale" in doc["scale fits"]["fits"][0]["sentence"]
+    assert "one run per case, its SE without the spread between insertion seeds" in md
 
 
 def test_a_missing_findings_folder_or_file_names_the_command(tmp_path: Path, capsys):
@@ -260,38 +185,3 @@ def test_an_unknown_setting_and_a_bad_min_members_are_refused(tmp_path: Path, ca
     assert "'f0.3_k1' is not a setting of s40 (settings: f0.1_k1)" in capsys.readouterr().err
     assert studies_main([*base, "findings", "s40", "--min-members", "0"]) == 2
     assert "--min-members must be >= 1, got 0" in capsys.readouterr().err
-
-
-def test_the_figure_is_written_with_an_extrapolation(tmp_path: Path):
-    centres = [A + B * math.log(d / 1000.0) for d in SCALES]
-    config = write_config(tmp_path / "studies.toml", SCALES)
-    for d, c in zip(SCALES, centres):
-        write_findings(
-            tmp_path / "r", f"s{d:g}", {"dry": c + SIGMA * SPREAD, "wet": c - 0.05 + SIGMA * SPREAD}
-        )
-    fig = tmp_path / "trend.png"
-    doc = trend.run([f"s{d:g}" for d in SCALES], config, tmp_path / "r", tmp_path / "o", fig)
-    assert doc["extrapolation"]["dry"]["allowed"]
-    assert fig.stat().st_size > 10_000
-
-
-def test_a_scale_of_one_run_per_case_is_left_out_of_the_fit(tmp_path: Path):
-    # three ensembles on a line plus a one-run scale far off it: the fit must ignore the run
-    # (its SE, a time average's, leaves out the seed spread) and name it
-    scales = [40.0, 60.0, 100.0, 200.0]
-    config = write_config(tmp_path / "studies.toml", scales)
-    text = config.read_text().replace("seeds = 4\n", "seeds = 1\n", 4)
-    config.write_text(text.replace("seeds = 1\n", "seeds = 4\n", 3))  # s200: one seed
-    results = tmp_path / "results"
-    for d in scales[:3]:
-        m = A + B * math.log(d / 1000.0) + SIGMA * SPREAD
-        write_findings(results, f"s{d:g}", {"dry": m, "wet": m - 0.05})
-    write_findings(results, "s200", {"dry": np.array([0.9]), "wet": np.array([0.9])})
-    doc = trend.build([f"s{d:g}" for d in scales], config, results)
-    v = doc["extrapolation"]["dry"]
-    slope, *_ = independent_fit(scales[:3], [A + B * math.log(d / 1000.0) for d in scales[:3]],
-                                [SE] * 3)  # fmt: skip
-    assert v["points"] == 3 and v["slope"] == pytest.approx(slope, rel=1e-9)
-    assert v["left out"] == [
-        "s200 (200 mm: one run per case, its SE without the spread between insertion seeds)"
-    ]

@@ -16,7 +16,7 @@
 // film). With migration the films move (kernels/liquid_migration.h, docs/liquid-bridge.md
 // "Liquid migration"): per-atom fix property/atom liquidFilm (restart), liquidInBridges (half of
 // each pair bridge + each wall bridge, recomputed every pass), liquidFilmChange and
-// liquidFilmDemand (scratch of one pass).
+// liquidFilmDemand (scratch of one pass); their bookkeeping is detail/liquid_films.h.
 //
 // Bridge life (history values, all visible in compute pair/gran/local):
 //   lb_state    1 while a bridge exists: formed on contact, kept while d <= D_rupt, broken
@@ -69,8 +69,7 @@
 #include "error.h"
 #include "kernels/contact_geometry.h"
 #include "kernels/liquid_bridge_toroidal.h"
-#include "kernels/liquid_migration.h"
-#include "neigh_list.h"
+#include "liquid_films.h"
 
 namespace wetdem_liquid_bridge_params {
 
@@ -92,12 +91,6 @@ inline ScalarProperty *createLiquidBridgeVolumeLB(PropertyRegistry &registry, co
 {
   return MODEL_PARAMS::createScalarProperty(registry, "liquidBridgeVolume", caller);
 }
-inline ScalarProperty *createLiquidRuptureSplitLB(PropertyRegistry &registry, const char *caller,
-                                                  bool)
-{
-  return MODEL_PARAMS::createScalarProperty(registry, "liquidRuptureSplit", caller);
-}
-
 }  // namespace wetdem_liquid_bridge_params
 
 namespace LIGGGHTS {
@@ -141,8 +134,8 @@ public:
     : CohesionModelBase(lmp, hsetup, cmb), is_wall_(cmb->is_wall()), volume_fixed_(false),
       ntypes_(0), gamma_(0.0), mu_(0.0), dmin_(0.0), content_(0.0), volume_(0.0),
       range_factor_(1.0), count_(NULL), last_(NULL), counted_passes_(0), off_(false), pass_step_(0),
-      pass_count_all_j_(false), pass_nlocal_(0), pass_dt_(0.0), migration_(false), split_p_(3.0),
-      film_(NULL), inbr_(NULL), dv_(NULL), demand_(NULL), ledger_(NULL), seen_(NULL)
+      pass_count_all_j_(false), pass_nlocal_(0), pass_dt_(0.0), migration_(false),
+      films_(lmp, is_wall_)
   {
     static const char *names[H_N] = {"lb_state", "lb_beta",    "lb_slope",    "lb_volume",
                                      "lb_drupt", "lb_fstatic", "lb_fviscous", "lb_step",
@@ -184,7 +177,7 @@ public:
                  "cohesion liquid_bridge: liquid_migration on takes the bridge volume from "
                  "the particle films: volume_fixed must be off (got on)");
     }
-    if (!is_wall_) create_films("cohesion liquid_bridge");
+    if (!is_wall_) films_.create_films("cohesion liquid_bridge");
   }
 
   void connectToProperties(PropertyRegistry &registry)
@@ -193,8 +186,8 @@ public:
     const double *theta = connect_liquid(registry, caller);
     if (force->cg_active()) error->cg(FLERR, caller);
     check_liquid(caller);
-    if (migration_) connect_migration(registry, caller);
-    else check_static_wall(caller);
+    if (migration_) films_.connect_migration(registry, caller);
+    else films_.check_static_wall(caller);
     ntypes_ = registry.max_type();
     const double theta_max = set_type_pairs(theta, caller);
     off_ = (gamma_ == 0.0 && mu_ == 0.0) || (!volume_fixed_ && content_ == 0.0);
@@ -231,13 +224,19 @@ public:
       const int n = atom->nlocal + atom->nghost;
       for (int k = 0; k < n; ++k) c[k] = 0.0;
     }
-    if (migration_ && sidata.computeflag) migration_begin();
+    if (migration_ && sidata.computeflag) {
+      // a pair that touches forms a bridge in this pass unless it has a live one
+      films_.migration_begin(content_, off_, pass_count_all_j_, [this](const double *history) {
+        const double *h = history + h0_;
+        return h[H_STATE] == 1.0 && !stale(h);
+      });
+    }
   }
 
   void endPass(SurfacesIntersectData &sidata, ForceData &, ForceData &)
   {
     if (count_ && sidata.computeflag && force->newton_pair) count_->do_reverse_comm();
-    if (migration_ && !off_ && sidata.computeflag) migration_end();
+    if (migration_ && !off_ && sidata.computeflag) films_.migration_end();
     if (sidata.computeflag && !off_ && counted_passes_ < 2) ++counted_passes_;
   }
 
@@ -288,8 +287,8 @@ public:
   __attribute__((noinline)) void form_from_films(double *h, int i, int j, double ri, double rj,
                                                  bool wall, int itype, int jtype, double meff)
   {
-    if (h[H_STATE] == 1.0 && !wall) give_back(i, j, ri, rj, wall, h[H_VOLUME]);
-    form_bridge(h, take_films(i, j, ri, rj, wall), ri, rj, wall, itype, jtype, meff);
+    if (h[H_STATE] == 1.0 && !wall) films_.give_back(i, j, ri, rj, wall, h[H_VOLUME]);
+    form_bridge(h, films_.take_films(i, j, ri, rj, wall), ri, rj, wall, itype, jtype, meff);
   }
 
   template<class Data>
@@ -307,7 +306,7 @@ public:
       if (migration_) {
         if (!scdata.computeflag) return;  // a pass that only reports (pair/gran/local)
         if (!(scdata.is_wall && stale(h)))
-          give_back(scdata.i, scdata.j, scdata.radi, radj, scdata.is_wall, h[H_VOLUME]);
+          films_.give_back(scdata.i, scdata.j, scdata.radi, radj, scdata.is_wall, h[H_VOLUME]);
       }
       break_bridge(h);
       if (scdata.contact_flags) *scdata.contact_flags &= ~CONTACT_COHESION_MODEL;
@@ -439,7 +438,9 @@ private:
   double largest_rupture_ratio(const char *caller, double theta_max, double rmin, bool have_atoms)
   {
     namespace lb = wetdem::liquid_bridge;
-    if (migration_) return lb::largest_rupture_ratio_split(theta_max, pendular_content(), is_wall_);
+    if (migration_)
+      return lb::largest_rupture_ratio_split(
+          theta_max, wetdem_liggghts::LiquidFilms::pendular_content(), is_wall_);
     if (!volume_fixed_) return lb::largest_rupture_ratio_split(theta_max, content_, is_wall_);
     if (!have_atoms) {
       char msg[512];
@@ -503,281 +504,6 @@ private:
     }
     last_ = static_cast<FixPropertyAtom *>(modify->find_fix_property(
         "liquidBridgeCountLast", "property/atom", "scalar", 0, 0, caller, false));
-  }
-
-  // ---------------------------------------------------------------- liquid migration
-  // largest liquid content the model accepts (pendular regime): V_max of a bridge is the static
-  // rule's volume at this content
-  static double pendular_content() { return 0.2; }
-  // liquidFilm of an atom the pair style has not seen yet (set to c V_p at the next pass)
-  static double unset_film() { return -1e300; }
-
-  FixPropertyAtom *find_property_atom(const char *name, const char *caller) const
-  {
-    return static_cast<FixPropertyAtom *>(
-        modify->find_fix_property(name, "property/atom", "scalar", 0, 0, caller, false));
-  }
-
-  // the fix property/atom `name` (ID = name), created if absent
-  FixPropertyAtom *property_atom(const char *name, const char *restart, const char *ghost,
-                                 const char *reverse, const char *value, const char *caller)
-  {
-    if (FixPropertyAtom *f = find_property_atom(name, caller)) return f;
-    const char *args[9] = {name,    "all", "property/atom", name, "scalar",
-                           restart, ghost, reverse,         value};
-    modify->add_fix(9, const_cast<char **>(args));
-    FixPropertyAtom *f = find_property_atom(name, caller);
-    // the values are set here and by the model: not again by Modify::setup of the first run
-    // (which would reset them after the setup pass)
-    f->just_created = 0;
-    return f;
-  }
-
-  // the pair style's per-atom films and scratch; a restart file read before (its per-atom data
-  // still pending) that holds no films is refused rather than read with unknown films
-  void create_films(const char *caller)
-  {
-    char msg[512];
-    const bool existed = find_property_atom("liquidFilm", caller) != NULL;
-    char unset[32];
-    snprintf(unset, sizeof unset, "%g", unset_film());
-    film_ = property_atom("liquidFilm", "yes", "yes", "no", unset, caller);
-    if (!existed && modify->nfix_restart_peratom > 0 && !film_->recent_restart) {
-      snprintf(msg, sizeof msg,
-               "%s: liquid_migration on, but the restart file has no liquidFilm (written with "
-               "liquid_migration off): the particle films are unknown; start from a restart "
-               "written with liquid_migration on",
-               caller);
-      error->all(FLERR, msg);
-    }
-    inbr_ = property_atom("liquidInBridges", "no", "no", "yes", "0.", caller);
-    ledger_ = property_atom("liquidWallLedger", "yes", "no", "no", "0.", caller);
-    seen_ = property_atom("liquidWallSeen", "yes", "no", "no", "0.", caller);
-    dv_ = property_atom("liquidFilmChange", "no", "no", "yes", "0.", caller);
-    demand_ = property_atom("liquidFilmDemand", "no", "yes", "yes", "0.", caller);
-  }
-
-  // liquidRuptureSplit (3 or 0) and, for a wall, the pair style's films
-  void connect_migration(PropertyRegistry &registry, const char *caller)
-  {
-    char msg[512];
-    using namespace wetdem_liquid_bridge_params;
-    registry.registerProperty("liquidRuptureSplit", &createLiquidRuptureSplitLB);
-    registry.connect("liquidRuptureSplit", split_p_, caller);
-    if (!(split_p_ == 3.0 || split_p_ == 0.0)) {
-      snprintf(msg, sizeof msg,
-               "%s: liquidRuptureSplit (fix property/global, exponent p of the rupture split "
-               "r^p) must be 3 (volumes, as easo) or 0 (halves, as MercuryDPM), got %g",
-               caller, split_p_);
-      error->all(FLERR, msg);
-    }
-    if (!is_wall_) {
-      create_films(caller);
-      check_films(caller);
-      return;
-    }
-    film_ = find_property_atom("liquidFilm", caller);
-    inbr_ = find_property_atom("liquidInBridges", caller);
-    ledger_ = find_property_atom("liquidWallLedger", caller);
-    seen_ = find_property_atom("liquidWallSeen", caller);
-    if (!film_ || !inbr_ || !ledger_ || !seen_) {
-      snprintf(msg, sizeof msg,
-               "%s (wall): liquid_migration on needs the films of the pair style: "
-               "pair_style gran ... cohesion liquid_bridge liquid_migration on",
-               caller);
-      error->all(FLERR, msg);
-    }
-  }
-
-  // a wall without migration next to a pair style with it would make liquid from nothing
-  void check_static_wall(const char *caller)
-  {
-    if (!is_wall_ || !find_property_atom("liquidFilm", caller)) return;
-    char msg[512];
-    snprintf(msg, sizeof msg,
-             "%s (wall): the pair style moves liquid (liquid_migration on): set "
-             "liquid_migration on for fix wall/gran too (got off)",
-             caller);
-    error->all(FLERR, msg);
-  }
-
-  // at every run's init: a negative film (set by the user) is refused, naming the first atom
-  void check_films(const char *caller)
-  {
-    const double *film = film_->vector_atom;
-    struct {
-      double tag;
-      int rank;
-    } mine = {1e300, comm->me}, first;
-    double bad[2] = {0.0, 0.0};  // value, type
-    for (int k = 0; k < atom->nlocal; ++k) {
-      const bool unset = film[k] <= 0.5 * unset_film();
-      if (unset || (film[k] >= 0.0 && film[k] < 1e300) || atom->tag[k] >= mine.tag) continue;
-      mine.tag = static_cast<double>(atom->tag[k]);
-      bad[0] = film[k];
-      bad[1] = atom->type[k];
-    }
-    MPI_Allreduce(&mine, &first, 1, MPI_DOUBLE_INT, MPI_MINLOC, world);
-    if (first.tag >= 1e300) return;
-    MPI_Bcast(bad, 2, MPI_DOUBLE, first.rank, world);
-    char msg[512];
-    snprintf(msg, sizeof msg,
-             "%s: liquidFilm (fix property/atom, film volume in m^3) must be >= 0, got %g for "
-             "atom %.0f of type %.0f",
-             caller, bad[0], first.tag, bad[1]);
-    error->all(FLERR, msg);
-  }
-
-  // films of atoms not seen before: c V_p (a negative film here is a bug: refused at init)
-  void init_films(int nlocal)
-  {
-    double *film = film_->vector_atom;
-    for (int k = 0; k < nlocal; ++k) {
-      if (film[k] <= 0.5 * unset_film()) {
-        const double r = atom->radius[k];
-        film[k] = content_ * (4.0 / 3.0) * wetdem::liquid_bridge::kPi * r * r * r;
-      } else if (!(film[k] >= 0.0 && film[k] < 1e300)) {
-        char msg[512];
-        snprintf(msg, sizeof msg,
-                 "cohesion liquid_bridge: liquidFilm (fix property/atom, film volume in m^3) "
-                 "must be >= 0, got %g for atom %ld of type %d",
-                 film[k], static_cast<long>(atom->tag[k]), atom->type[k]);
-        error->one(FLERR, msg);
-      }
-    }
-  }
-
-  // Phi of every atom: the sum of phi over the pairs that form a bridge in this pass (touching,
-  // no live bridge), as contact() will find them
-  void sweep_demand()
-  {
-    PairGran *pg = static_cast<PairGran *>(force->pair);
-    if (!pg->listgranhistory || !pg->listgranhistory->firstdouble) return;
-    double **first_hist = pg->listgranhistory->firstdouble;
-    const int dnum = pg->dnum();
-    NeighList *list = pg->list;
-    double **x = atom->x;
-    const double *radius = atom->radius;
-    double *dm = demand_->vector_atom;
-    for (int ii = 0; ii < list->inum; ++ii) {
-      const int i = list->ilist[ii];
-      const int *jlist = list->firstneigh[i];
-      for (int jj = 0; jj < list->numneigh[i]; ++jj) {
-        const int j = jlist[jj] & NEIGHMASK;
-        const double dx = x[i][0] - x[j][0], dy = x[i][1] - x[j][1], dz = x[i][2] - x[j][2];
-        const double rsq = dx * dx + dy * dy + dz * dz;
-        const double radsum = radius[i] + radius[j];
-        if (!(rsq < radsum * radsum)) continue;
-        const double *h = &first_hist[i][dnum * jj + h0_];
-        if (h[H_STATE] == 1.0 && !stale(h)) continue;
-        dm[i] += wetdem::liquid_migration::film_fraction(radius[i], 1.0 / radius[j]);
-        if (pass_count_all_j_ || j < pass_nlocal_)
-          dm[j] += wetdem::liquid_migration::film_fraction(radius[j], 1.0 / radius[i]);
-      }
-    }
-  }
-
-  // Wall bridges whose contact history LIGGGHTS dropped without a rupture (a mesh triangle left
-  // behind) were not seen in the last step: their liquid (ledger - seen) goes back to the film.
-  // A copied history (seen > ledger) is paid from the film, as far as it holds.
-  void reconcile_walls(int nlocal)
-  {
-    double *film = film_->vector_atom, *led = ledger_->vector_atom, *seen = seen_->vector_atom;
-    for (int k = 0; k < nlocal; ++k) {
-      film[k] = std::max(0.0, film[k] + (led[k] - seen[k]));
-      led[k] = seen[k];
-      seen[k] = 0.0;
-    }
-  }
-
-  // start of a pair pass: films of new atoms, wall bridges reconciled, scratch zeroed (the
-  // liquid in bridges starts from the wall ledger), films and Phi to the ghosts
-  void migration_begin()
-  {
-    const int nlocal = atom->nlocal, nall = nlocal + atom->nghost;
-    init_films(nlocal);
-    if (off_) return;
-    reconcile_walls(nlocal);
-    double *dv = dv_->vector_atom, *dm = demand_->vector_atom, *b = inbr_->vector_atom;
-    const double *led = ledger_->vector_atom;
-    for (int k = 0; k < nall; ++k) {
-      dv[k] = dm[k] = 0.0;
-      b[k] = k < nlocal ? led[k] : 0.0;
-    }
-    film_->do_forward_comm();
-    sweep_demand();
-    if (pass_count_all_j_) demand_->do_reverse_comm();
-    demand_->do_forward_comm();
-  }
-
-  // end of a pair pass: the takes and returns of the pass go into the films
-  void migration_end()
-  {
-    if (pass_count_all_j_) {
-      dv_->do_reverse_comm();
-      inbr_->do_reverse_comm();
-    }
-    double *film = film_->vector_atom, *dv = dv_->vector_atom;
-    for (int k = 0; k < atom->nlocal; ++k) {
-      film[k] += dv[k];
-      dv[k] = 0.0;
-      if (!(film[k] >= 0.0)) {
-        char msg[300];
-        snprintf(msg, sizeof msg,
-                 "cohesion liquid_bridge: internal error: film of atom %ld went negative (%g m^3)",
-                 static_cast<long>(atom->tag[k]), film[k]);
-        error->one(FLERR, msg);
-      }
-    }
-  }
-
-  // a bridge forms: its volume from the two films (pair: the takes go to liquidFilmChange, in
-  // tag order so that both processes of a pair across a boundary decide alike; wall: after the
-  // pair pass, straight from the film)
-  __attribute__((noinline)) double take_films(int i, int j, double ri, double rj, bool wall)
-  {
-    namespace lm = wetdem::liquid_migration;
-    namespace lb = wetdem::liquid_bridge;
-    double *film = film_->vector_atom;
-    if (wall) {
-      const lm::FilmSide a = {film[i], lm::film_fraction(ri, 0.0), 1.0};
-      const lm::FilmSide none = {0.0, 0.0, 0.0};
-      const lm::Formation f =
-          lm::form(a, none, lb::shi_mccarthy_wall_volume(ri, pendular_content()));
-      film[i] -= f.volume;
-      ledger_->vector_atom[i] += f.volume;
-      inbr_->vector_atom[i] += f.volume;
-      return f.volume;
-    }
-    const double *dm = demand_->vector_atom;
-    const lm::FilmSide si = {film[i], lm::film_fraction(ri, 1.0 / rj), dm[i]};
-    const lm::FilmSide sj = {film[j], lm::film_fraction(rj, 1.0 / ri), dm[j]};
-    const double vmax = lb::shi_mccarthy_pair_volume(ri, rj, pendular_content());
-    const bool i_first = atom->tag[i] < atom->tag[j];
-    const lm::Formation f = i_first ? lm::form(si, sj, vmax) : lm::form(sj, si, vmax);
-    double *dv = dv_->vector_atom;
-    dv[i] -= i_first ? f.take_a : f.take_b;
-    if (pass_count_all_j_ || j < pass_nlocal_) dv[j] -= i_first ? f.take_b : f.take_a;
-    return f.volume;
-  }
-
-  // a bridge ruptures (or a pair bridge is stale): its liquid back to the films (split r^p; a
-  // wall: all)
-  __attribute__((noinline)) void give_back(int i, int j, double ri, double rj, bool wall, double V)
-  {
-    if (wall) {
-      film_->vector_atom[i] += V;
-      ledger_->vector_atom[i] -= V;
-      inbr_->vector_atom[i] -= V;
-      return;
-    }
-    const bool i_first = atom->tag[i] < atom->tag[j];
-    const wetdem::liquid_migration::Rupture r =
-        i_first ? wetdem::liquid_migration::rupture(V, ri, rj, split_p_)
-                : wetdem::liquid_migration::rupture(V, rj, ri, split_p_);
-    double *dv = dv_->vector_atom;
-    dv[i] += i_first ? r.give_a : r.give_b;
-    if (pass_count_all_j_ || j < pass_nlocal_) dv[j] += i_first ? r.give_b : r.give_a;
   }
 
   bigint step_now() const { return is_wall_ ? update->ntimestep : pass_step_; }
@@ -898,15 +624,8 @@ private:
       cnt[data.i] += 1.0;
       if (!wall && (pass_count_all_j_ || data.j < pass_nlocal_)) cnt[data.j] += 1.0;
     }
-    if (inbr_ && data.computeflag) {
-      double *b = inbr_->vector_atom;
-      if (wall) {
-        seen_->vector_atom[data.i] += h[H_VOLUME];  // (its liquid is in the ledger)
-      } else {
-        b[data.i] += 0.5 * h[H_VOLUME];
-        if (pass_count_all_j_ || data.j < pass_nlocal_) b[data.j] += 0.5 * h[H_VOLUME];
-      }
-    }
+    if (films_.counting() && data.computeflag)
+      films_.count_in_bridges(data.i, data.j, wall, h[H_VOLUME]);
   }
 
   // Per-type-pair force tables (kernel BridgeTable) for atom types whose particles all have one
@@ -1038,9 +757,8 @@ private:
   int counted_passes_;     // passes counted by this process (0, 1, 2 = 2 or more)
   bool off_;
   bool migration_;  // liquid_migration on
-  double split_p_;  // liquidRuptureSplit: exponent p of the rupture split
-  FixPropertyAtom *film_, *inbr_, *dv_, *demand_;  // liquidFilm, liquidInBridges, scratch
-  FixPropertyAtom *ledger_, *seen_;                // liquidWallLedger, liquidWallSeen
+  // with migration: the particle films (detail/liquid_films.h)
+  wetdem_liggghts::LiquidFilms films_;
 };
 
 }  // namespace ContactModels

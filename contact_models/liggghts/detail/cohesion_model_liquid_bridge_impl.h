@@ -118,6 +118,17 @@ class CohesionModel<COHESION_LIQUID_BRIDGE> : public CohesionModelBase
     double theta, cos_t, sin_t;
   };
 
+  // the demand sweep's test (LiquidFilms::migration_begin): a touching pair forms a bridge in
+  // this pass unless it has a live one
+  struct LiveBridge {
+    const CohesionModel *model;
+    bool operator()(const double *history) const
+    {
+      const double *h = history + model->h0_;
+      return h[H_STATE] == 1.0 && !model->stale(h);
+    }
+  };
+
   // the liquid's and the type pair's part of a bridge's parameters (the radii are the caller's)
   void set_liquid(wetdem::liquid_bridge::BridgeParams &p, const TypePair &c) const
   {
@@ -202,8 +213,10 @@ public:
 
   // Called by the pair style before its loop over neighbour pairs (fix wall/gran does not call
   // it, so the wall instance reads the step and the counts live): the step and the bridge-count
-  // bookkeeping values are fixed for the whole pass.
-  void beginPass(SurfacesIntersectData &sidata, ForceData &, ForceData &)
+  // bookkeeping values are fixed for the whole pass. Out of line: inlined into the pack's pair
+  // loops (as GCC does once the films' pass start is another class's), it changes the register
+  // allocation of their hot part
+  __attribute__((noinline)) void beginPass(SurfacesIntersectData &sidata, ForceData &, ForceData &)
   {
     pass_step_ = update->ntimestep;
     pass_count_all_j_ = force->newton_pair != 0;
@@ -225,11 +238,8 @@ public:
       for (int k = 0; k < n; ++k) c[k] = 0.0;
     }
     if (migration_ && sidata.computeflag) {
-      // a pair that touches forms a bridge in this pass unless it has a live one
-      films_.migration_begin(content_, off_, pass_count_all_j_, [this](const double *history) {
-        const double *h = history + h0_;
-        return h[H_STATE] == 1.0 && !stale(h);
-      });
+      const LiveBridge live = {this};
+      films_.migration_begin(content_, off_, pass_count_all_j_, live);
     }
   }
 

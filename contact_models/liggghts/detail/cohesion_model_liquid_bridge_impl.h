@@ -287,9 +287,6 @@ public:
           i_forces, j_forces);
   }
 
-  // with migration: a bridge forms from the two films (false: a pass that only reports, such as
-  // pair/gran/local, moves no liquid and forms none); out of line, so that the static film's
-  // contact stays small where the contact loops inline it
   // with migration: a bridge forms from the two films (a stale pair bridge returns its liquid
   // first; a wall's was returned when it was not seen, reconcile_walls). Out of line and on
   // plain values, so that the static film's contact stays small where the contact loops inline

@@ -31,20 +31,22 @@ CASE_COMMAND = (
     "-var dump_ext dump -var rundir runs/full_settle"
 )
 
-# (name, model, wet, dry walls, ranks, walls, fast_loop): stock easo cannot take wet walls in
-# LIGGGHTS 3.8.0 and segfaults on primitive walls, so stock wet runs on the dry mesh; the lsd
-# rows run the pack's contact loop (fast_loop 1), the *_generic rows LIGGGHTS' generic loop
+# (name, model, wet, dry walls, ranks, walls, fast_loop, liquid_migration): stock easo cannot
+# take wet walls in LIGGGHTS 3.8.0 and segfaults on primitive walls, so stock wet runs on the dry
+# mesh; the lsd rows run the pack's contact loop (fast_loop 1), the *_generic rows LIGGGHTS'
+# generic loop, the *_migration row moves the liquid (docs/liquid-bridge.md, "Liquid migration")
 VARIANTS = (
-    ("lsd_dry_np1", "lsd", 0, 0, 1, "primitive", 1),
-    ("lsd_dry_np1_generic", "lsd", 0, 0, 1, "primitive", 0),
-    ("stock_dry_np1", "stock", 0, 0, 1, "primitive", 1),
-    ("lsd_wet_np1", "lsd", 1, 0, 1, "primitive", 1),
-    ("lsd_wet_np1_generic", "lsd", 1, 0, 1, "primitive", 0),
-    ("stock_wet_np1", "stock", 1, 1, 1, "mesh", 1),
-    ("lsd_dry_np1_mesh", "lsd", 0, 0, 1, "mesh", 1),
-    ("lsd_wet_np1_mesh", "lsd", 1, 0, 1, "mesh", 1),
-    ("lsd_dry_np2", "lsd", 0, 0, 2, "primitive", 1),
-    ("lsd_wet_np2", "lsd", 1, 0, 2, "primitive", 1),
+    ("lsd_dry_np1", "lsd", 0, 0, 1, "primitive", 1, 0),
+    ("lsd_dry_np1_generic", "lsd", 0, 0, 1, "primitive", 0, 0),
+    ("stock_dry_np1", "stock", 0, 0, 1, "primitive", 1, 0),
+    ("lsd_wet_np1", "lsd", 1, 0, 1, "primitive", 1, 0),
+    ("lsd_wet_np1_generic", "lsd", 1, 0, 1, "primitive", 0, 0),
+    ("lsd_wet_np1_migration", "lsd", 1, 0, 1, "primitive", 1, 1),
+    ("stock_wet_np1", "stock", 1, 1, 1, "mesh", 1, 0),
+    ("lsd_dry_np1_mesh", "lsd", 0, 0, 1, "mesh", 1, 0),
+    ("lsd_wet_np1_mesh", "lsd", 1, 0, 1, "mesh", 1, 0),
+    ("lsd_dry_np2", "lsd", 0, 0, 2, "primitive", 1, 0),
+    ("lsd_wet_np2", "lsd", 1, 0, 2, "primitive", 1, 0),
 )
 
 # callgrind buckets: inclusive instructions of these functions inside Verlet::run (first match
@@ -133,9 +135,10 @@ def settle_cost(rundir: Path) -> dict[str, float]:
 
 def _variants(state: Path, mesh: Path, nsteps: int) -> list[Variant]:
     out = []
-    for name, model, wet, drywalls, np, walls, fast_loop in VARIANTS:
+    for name, model, wet, drywalls, np, walls, fast_loop, migration in VARIANTS:
         v = {
             "fast_loop": fast_loop,
+            "liquid_migration": migration,
             "state": state,
             "D": 0.5,
             "meshfile": mesh,
@@ -272,7 +275,18 @@ def breakdown(cfg: Config, cache: Path, work: Path, raw: dict, rundir: Path | No
                     "inclusive instructions inside Verlet::run",
                 )
             )
-    return rows
+    return rows + _migration_cost(raw)
+
+
+def _migration_cost(raw: dict) -> list[Row]:
+    """Instructions of the wet step with liquid migration over the static film's (same state,
+    steps and loop)."""
+    a, b = raw.get("fullcg/lsd_wet_np1"), raw.get("fullcg/lsd_wet_np1_migration")
+    if not a or not b:
+        return []
+    ratio = (b["instructions"] / b["steps"]) / (a["instructions"] / a["steps"])
+    detail = "instructions per step, lsd_wet_np1_migration / lsd_wet_np1"
+    return [report.row("fullcg", "wet", "liquid migration / static film", ratio, "x", detail)]
 
 
 def bucket_shares(annotate: Path, total: int) -> list[tuple[str, float]]:

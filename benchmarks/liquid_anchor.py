@@ -250,11 +250,11 @@ def write_films(path: Path, films: Dict[str, Dict[str, np.ndarray]]) -> None:
                 )
 
 
-def film_stats(f: Dict[str, np.ndarray]) -> Dict[str, Dict[str, float]]:
-    """Mean, standard deviation, min and max of film / initial per particle type."""
+def film_stats(f: Dict[str, np.ndarray], key: str = "film") -> Dict[str, Dict[str, float]]:
+    """Mean, standard deviation, min and max of f[key] (film or held) / initial per type."""
     out = {}
     for t in sorted(set(f["type"].tolist())):
-        x = f["film"][f["type"] == t]
+        x = f[key][f["type"] == t]
         out[f"type{t}"] = {
             "n": int(x.size),
             "mean": float(x.mean()),
@@ -341,7 +341,8 @@ def analyse(
     summary = {
         "initial_m3": {"stock": v0, "pack": v0_pack},
         "stock": relative(stock, v0) | {"end_films": film_stats(films["stock"])},
-        "pack": relative(pack, v0_pack) | {"end_films": film_stats(films["pack"])},
+        "pack": relative(pack, v0_pack)
+        | {"end_films": film_stats(films["pack"]), "end_held": film_stats(films["pack"], "held")},
         "stock_negative_films": int(np.sum(films["stock"]["film"] < 0)),
         "stock_films_print_max_abs_rel": _film_print_drift(stock_dir, v0),
         "pack_total_max_abs_rel": float(

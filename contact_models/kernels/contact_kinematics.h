@@ -58,6 +58,37 @@ WETDEM_HOT_INLINE PairVelocity pair_velocity(const double *v_i, const double *v_
   return out;
 }
 
+// A sphere on a wall, in the order of the wall branch of LIGGGHTS' default surface model: v_j is
+// the wall's velocity at the contact, d = x_i - (contact point) = r n, r = r_i - overlap, and the
+// lever arm c_i = r_i - overlap/2 is taken from the overlap passed in (fix wall/gran's), while
+// out.deltan = r_i - r is recomputed, as LIGGGHTS has it: w = (c_i omega_i)/r; out.crj = 0.
+WETDEM_HOT_INLINE PairVelocity wall_velocity(const double *v_i, const double *v_j,
+                                             const double *omega_i, const double en[3],
+                                             const double d[3], double r, double rinv, double radi,
+                                             double overlap)
+{
+  PairVelocity out;
+  const double vr1 = v_i[0] - v_j[0];
+  const double vr2 = v_i[1] - v_j[1];
+  const double vr3 = v_i[2] - v_j[2];
+  const double vn = vr1 * en[0] + vr2 * en[1] + vr3 * en[2];
+  const double vt1 = vr1 - vn * en[0];
+  const double vt2 = vr2 - vn * en[1];
+  const double vt3 = vr3 - vn * en[2];
+  const double cri = radi - 0.5 * overlap;
+  const double wr1 = cri * omega_i[0] * rinv;
+  const double wr2 = cri * omega_i[1] * rinv;
+  const double wr3 = cri * omega_i[2] * rinv;
+  out.vn = vn;
+  out.deltan = radi - r;
+  out.cri = cri;
+  out.crj = 0.0;
+  out.vt[0] = vt1 - (d[2] * wr2 - d[1] * wr3);
+  out.vt[1] = vt2 - (d[0] * wr3 - d[2] * wr1);
+  out.vt[2] = vt3 - (d[1] * wr1 - d[0] * wr2);
+  return out;
+}
+
 }  // namespace kinematics
 }  // namespace wetdem
 

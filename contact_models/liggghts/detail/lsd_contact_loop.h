@@ -43,6 +43,8 @@
 #include "neigh_list.h"
 #include "neighbor.h"
 #include "pair_gran.h"
+#include "primitive_wall.h"
+#include "vector_liggghts.h"
 #include "wetpack_fast_loop.h"
 #include "kernels/contact_kinematics.h"
 #include "kernels/lsd_contact_lanes.h"
@@ -65,6 +67,26 @@ struct LeanContact {
   static constexpr int shearupdate = 1;
   double radi, radj, radsum, rsq, delta[3], area_ratio;
   int *contact_flags;
+  double *contact_history;
+  int i, j, itype, jtype;
+  bool has_force_update;
+  double *v_i, *v_j, *omega_i, *omega_j;
+  double r, rinv, en[3];
+  double kt, kn, gammat, gamman, Fn;
+  double vn, deltan, cri, crj, vtr1, vtr2, vtr3;
+  double mi, mj, meff;
+};
+
+// The same for a particle on a primitive wall (the pack's loop over the wall's neighbours): what
+// is fixed there (a wall, forces and history written, no contact flags, the whole area) is a
+// compile-time constant, so the elements' wall branches are chosen at compile time.
+struct LeanWallContact {
+  static constexpr bool is_wall = true;
+  static constexpr int computeflag = 1;
+  static constexpr int shearupdate = 1;
+  static constexpr int *contact_flags = nullptr;
+  static constexpr double area_ratio = 1.0;
+  double radi, radj, radsum, rsq, delta[3];
   double *contact_history;
   int i, j, itype, jtype;
   bool has_force_update;
@@ -578,21 +600,41 @@ struct FastWallContact<LIGGGHTS::ContactModels::ContactModel<LIGGGHTS::ContactMo
            !wg->heattransfer_flag() && !wg->fix_rigid() && !wg->store_sum_normal_force();
   }
 
+  // the log says once that the pack's wall contact runs
+  static void report(LAMMPS_NS::LAMMPS *lmp)
+  {
+    static bool said = false;
+    if (said) return;
+    said = true;
+    if (lmp->comm->me == 0) {
+      const char *msg = "model lsd wall contact: the pack's own (fast_loop on)\n";
+      if (lmp->screen) fputs(msg, lmp->screen);
+      if (lmp->logfile) fputs(msg, lmp->logfile);
+    }
+  }
+
+  // The whole pass over a primitive wall's neighbours (FixWallGran::post_force_primitive hands it
+  // over for spheres with contact history, without shear or multicontact; patch 0008): the steps
+  // of LIGGGHTS' loop and of run() below for each neighbour, in the same order and with the same
+  // operations, without the per-contact virtual call, SurfacesIntersectData and runtime wall
+  // branches (LeanWallContact).
+  static bool run_primitive(LAMMPS_NS::LAMMPS *lmp, LAMMPS_NS::FixWallGran *wg, Model &cm,
+                            const PrimitiveWallPass &p)
+  {
+    if (!applies(wg, cm, NULL)) return false;
+    report(lmp);
+    if (p.angvel_w) primitive_pass<true>(lmp, wg, cm, p);
+    else primitive_pass<false>(lmp, wg, cm, p);
+    return true;
+  }
+
   static bool run(LAMMPS_NS::LAMMPS *lmp, LAMMPS_NS::FixWallGran *wg, Model &cm,
                   LIGGGHTS::ContactModels::SurfacesIntersectData &sidata, bool intersectflag,
                   double *vwall, LAMMPS_NS::FixMeshSurface *fix_mesh, int, LAMMPS_NS::TriMesh *,
                   int)
   {
     if (!applies(wg, cm, fix_mesh)) return false;
-    static bool said = false;
-    if (!said) {
-      said = true;
-      if (lmp->comm->me == 0) {
-        const char *msg = "model lsd wall contact: the pack's own (fast_loop on)\n";
-        if (lmp->screen) fputs(msg, lmp->screen);
-        if (lmp->logfile) fputs(msg, lmp->logfile);
-      }
-    }
+    report(lmp);
     LAMMPS_NS::Atom *atom = lmp->atom;
     const int ip = sidata.i;
     LIGGGHTS::ContactModels::ForceData fi, fj;
@@ -633,6 +675,96 @@ struct FastWallContact<LIGGGHTS::ContactModels::ContactModel<LIGGGHTS::ContactMo
     if (sidata.has_force_update)
       wetdem_liggghts::add_force_torque(atom->f[ip], atom->torque[ip], fi);
     return true;
+  }
+
+private:
+  // kTurning: keyword ang_vel, the wall's velocity at the contact point c = x + delta is
+  // w x (c - o) (LIGGGHTS' rdist, vectorCross3D); else the wall is at rest (v_wall = 0)
+  template<bool kTurning>
+  static void primitive_pass(LAMMPS_NS::LAMMPS *lmp, LAMMPS_NS::FixWallGran *wg, Model &cm,
+                             const PrimitiveWallPass &p)
+  {
+    using LIGGGHTS::ContactModels::ForceData;
+    LAMMPS_NS::Atom *atom = lmp->atom;
+    double **v = atom->v, **omega = atom->omega, **f = atom->f, **torque = atom->torque;
+    const double *rmass = atom->rmass;
+    const int *type = atom->type;
+    const int wall_type = wg->atom_type_wall();
+    LAMMPS_NS::PrimitiveWall *const wall = p.wall;
+    double v_wall[3] = {0.0, 0.0, 0.0};
+    for (int n = 0; n < p.nneighbors; ++n) {
+      const int ip = p.neighbors[n];
+      if (!(p.mask[ip] & p.groupbit)) continue;
+      double *const xi = p.x[ip];
+      const double radi = p.radius[ip];
+      double delta[3];                                          // from the centre to the wall
+      const double dn = wall->resolveContact(xi, radi, delta);  // < 0: overlap
+      if (dn > p.cutneighmax) continue;
+      double *const hist = p.c_history[ip];
+      if (!(dn <= 0 || dn < p.contact_distance_multiplier * p.radius[ip])) {
+        for (int k = 0; k < p.dnum; ++k) hist[k] = 0.0;  // vectorZeroizeN
+        continue;
+      }
+      if (kTurning) {
+        double rdist[3];
+        for (int k = 0; k < 3; k++) rdist[k] = xi[k] + delta[k] - p.angvel_o[k];
+        LAMMPS_NS::vectorCross3D(p.angvel_w, rdist, v_wall);
+      }
+      // run() with sidata.deltan = -dn, sidata.delta = -delta
+      wetdem_liggghts::LeanWallContact c;
+      c.i = ip;
+      c.j = -wall_type;
+      c.itype = type[ip];
+      c.jtype = wall_type;
+      c.radi = radi;
+      c.radj = 0.0;  // unread for a wall
+      c.radsum = radi;
+      c.contact_history = hist;
+      c.v_i = v[ip];
+      c.v_j = v_wall;
+      c.omega_i = omega[ip];
+      c.omega_j = NULL;  // unread for a wall
+      c.delta[0] = -delta[0];
+      c.delta[1] = -delta[1];
+      c.delta[2] = -delta[2];
+      const double overlap = -dn;
+      c.r = radi - overlap;
+      c.rsq = c.r * c.r;
+      const double rinv = 1.0 / c.r;
+      c.rinv = rinv;
+      const double mass = rmass[ip];
+      c.meff = mass;
+      c.mi = mass;
+      c.mj = 0.0;  // unread for a wall
+      c.en[0] = c.delta[0] * rinv;
+      c.en[1] = c.delta[1] * rinv;
+      c.en[2] = c.delta[2] * rinv;
+      ForceData fi, fj;
+      if (dn <= 0) {
+        // the wall branch of SurfaceModel<SURFACE_DEFAULT>::surfacesIntersect
+        const wetdem::kinematics::PairVelocity k = wetdem::kinematics::wall_velocity(
+            c.v_i, c.v_j, c.omega_i, c.en, c.delta, c.r, rinv, radi, overlap);
+        c.vn = k.vn;
+        c.deltan = k.deltan;
+        c.cri = k.cri;
+        c.crj = k.crj;
+        c.vtr1 = k.vt[0];
+        c.vtr2 = k.vt[1];
+        c.vtr3 = k.vt[2];
+        cm.normal_model().contact(c, fi, fj);
+        wetdem_liggghts::CohesionStep<kWet>::contact(cm.cohesion_model(), c, fi, fj);
+        cm.tangential_model().contact(c, fi, fj);
+        wetdem_liggghts::add_force_torque(f[ip], torque[ip], fi);
+      } else {
+        c.deltan = overlap;
+        c.has_force_update = false;
+        cm.normal_model().close(c);
+        wetdem_liggghts::CohesionStep<kWet>::close(cm.cohesion_model(), c, fi, fj);
+        cm.tangential_model().close(c);
+        cm.rolling_model().close(c);
+        if (c.has_force_update) wetdem_liggghts::add_force_torque(f[ip], torque[ip], fi);
+      }
+    }
   }
 };
 

@@ -216,7 +216,11 @@ struct FastPairLoop<LIGGGHTS::ContactModels::ContactModel<LIGGGHTS::ContactModel
     const wetdem::TangentialLSD *mt = NULL;
     const wetdem::RollingLSD *mr = NULL;
     const wetdem::NormalLSD *mn = cm.normal_model().uniform_coefficients();
-    if (mn && cm.tangential_model().uniform_coefficients_all_on(mt, mr)) {
+    // wet passes run contact by contact: the wet step is bound by memory traffic, and the
+    // batch's copies into lanes cost more time than its fewer instructions save (full drum, 1
+    // rank, median of 5 interleaved runs of 200 steps: wet 0.057 s/step contact by contact,
+    // 0.063 batched, 0.059 LIGGGHTS' generic loop; dry 0.031 batched, 0.037 contact by contact)
+    if (!kWet && mn && cm.tangential_model().uniform_coefficients_all_on(mt, mr)) {
       char how[80];
       snprintf(how, sizeof how, "batched (%d contacts at a time, %s)", kLanes, WETPACK_SIMD_NAME);
       wetdem_liggghts::report_contact_loop(lmp, true, NULL, said_fast, said_generic, how);
@@ -224,7 +228,9 @@ struct FastPairLoop<LIGGGHTS::ContactModels::ContactModel<LIGGGHTS::ContactModel
     } else {
       wetdem_liggghts::report_contact_loop(
           lmp, true, NULL, said_fast, said_generic,
-          "contact by contact (the coefficients differ between type pairs or an element is off)");
+          kWet ? "contact by contact (wet: faster than batched for the memory-bound wet step)"
+               : "contact by contact (the coefficients differ between type pairs or an element "
+                 "is off)");
       pass(lmp, pg, cm);
     }
     return true;

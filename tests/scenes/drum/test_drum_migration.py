@@ -93,7 +93,7 @@ def test_resume_prints_the_same_budget(tmp_path):
 
 
 def test_fast_loop_and_generic_loop_move_the_same_liquid(tmp_path):
-    """The pack's batched contact loop and LIGGGHTS' generic loop (-var fast_loop 0) call the
+    """The pack's contact loop and LIGGGHTS' generic loop (-var fast_loop 0) call the
     same bookkeeping: byte-identical dumps and budget lines with migration on (one rank)."""
     runs = {}
     for fast in ("1", "0"):

@@ -125,10 +125,11 @@ def _dump_rows(path: Path) -> np.ndarray:
 def test_random_pairs_fast_loop_is_bit_identical_to_generic_loop(
     run_liggghts, pairs_states, wet, np_, types, path
 ):
-    """Both ways of the pack's loop: batched (one set of coefficients) and contact by contact
-    (coefficients per type pair)."""
+    """Both ways of the pack's loop: batched (one set of coefficients, dry) and contact by
+    contact (coefficients per type pair; and every wet pass)."""
     fast = _run(run_liggghts, pairs_states[types], wet, "on", np_, types)
     generic = _run(run_liggghts, pairs_states[types], wet, "off", np_, types)
+    path = "contact by contact (wet" if wet else path
     assert f"model lsd contact loop: the pack's own, {path}" in fast.output
     assert "model lsd wall contact: the pack's own" in fast.output
     assert "model lsd wall contact" not in generic.output
@@ -171,7 +172,8 @@ def test_drum_test_preset_fast_loop_is_bit_identical_to_generic_loop(run_liggght
             subdir=f"fast{fast}",
         )
         runs[fast] = _outputs(run.file("out"))
-        assert ("model lsd contact loop: the pack's own, batched" in run.output) == (fast == 1)
+        way = "contact by contact (wet" if case == "drum_wet" else "batched"
+        assert (f"model lsd contact loop: the pack's own, {way}" in run.output) == (fast == 1)
         assert ("model lsd wall contact: the pack's own" in run.output) == (fast == 1)
         # drumpost names the pair dumps' history from the log's echoed pair_style line; this
         # run echoes no command, so a pair model read from its log came from a log line of the

@@ -13,26 +13,14 @@ Expected values come from the documented formulas only:
 from __future__ import annotations
 
 import math
-import os
 import subprocess
 from pathlib import Path
 
 import pytest
+from benchkit.liggghts import liggghts_binary, mpi_env
 
 HERE = Path(__file__).resolve().parent
 REPO = HERE.parents[2]
-
-
-def liggghts_binary() -> Path:
-    return Path(os.environ.get("LIGGGHTS_BIN", REPO / "build" / "liggghts"))
-
-
-def mpi_env() -> dict[str, str]:
-    env = dict(os.environ)
-    env.setdefault("OMPI_ALLOW_RUN_AS_ROOT", "1")
-    env.setdefault("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1")
-    env.setdefault("OMPI_MCA_rmaps_base_oversubscribe", "1")
-    return env
 
 
 SCENE = HERE / "migration.in"

@@ -28,6 +28,21 @@ struct PairVelocity {
   double vt[3];   // v_t [m/s]
 };
 
+// The relative translational velocity v_i - v_j split along the unit normal en: returns v_n,
+// and its tangential part in vt1..vt3 (both contact kinematics below start with it).
+WETDEM_HOT_INLINE double translational(const double *v_i, const double *v_j, const double en[3],
+                                       double &vt1, double &vt2, double &vt3)
+{
+  const double vr1 = v_i[0] - v_j[0];
+  const double vr2 = v_i[1] - v_j[1];
+  const double vr3 = v_i[2] - v_j[2];
+  const double vn = vr1 * en[0] + vr2 * en[1] + vr3 * en[2];
+  vt1 = vr1 - vn * en[0];
+  vt2 = vr2 - vn * en[1];
+  vt3 = vr3 - vn * en[2];
+  return vn;
+}
+
 // en: unit normal n; d: x_i - x_j; r = |d|, rinv = 1/r; radsum = r_i + r_j.
 WETDEM_HOT_INLINE PairVelocity pair_velocity(const double *v_i, const double *v_j,
                                              const double *omega_i, const double *omega_j,
@@ -35,13 +50,8 @@ WETDEM_HOT_INLINE PairVelocity pair_velocity(const double *v_i, const double *v_
                                              double rinv, double radi, double radj, double radsum)
 {
   PairVelocity out;
-  const double vr1 = v_i[0] - v_j[0];
-  const double vr2 = v_i[1] - v_j[1];
-  const double vr3 = v_i[2] - v_j[2];
-  const double vn = vr1 * en[0] + vr2 * en[1] + vr3 * en[2];
-  const double vt1 = vr1 - vn * en[0];
-  const double vt2 = vr2 - vn * en[1];
-  const double vt3 = vr3 - vn * en[2];
+  double vt1, vt2, vt3;
+  const double vn = translational(v_i, v_j, en, vt1, vt2, vt3);
   const double deltan = radsum - r;
   const double cri = radi - 0.5 * deltan;
   const double crj = radj - 0.5 * deltan;
@@ -68,13 +78,8 @@ WETDEM_HOT_INLINE PairVelocity wall_velocity(const double *v_i, const double *v_
                                              double overlap)
 {
   PairVelocity out;
-  const double vr1 = v_i[0] - v_j[0];
-  const double vr2 = v_i[1] - v_j[1];
-  const double vr3 = v_i[2] - v_j[2];
-  const double vn = vr1 * en[0] + vr2 * en[1] + vr3 * en[2];
-  const double vt1 = vr1 - vn * en[0];
-  const double vt2 = vr2 - vn * en[1];
-  const double vt3 = vr3 - vn * en[2];
+  double vt1, vt2, vt3;
+  const double vn = translational(v_i, v_j, en, vt1, vt2, vt3);
   const double cri = radi - 0.5 * overlap;
   const double wr1 = cri * omega_i[0] * rinv;
   const double wr2 = cri * omega_i[1] * rinv;

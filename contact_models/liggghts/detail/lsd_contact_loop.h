@@ -183,6 +183,27 @@ struct CohesionStep<true> {
   }
 };
 
+// A touching contact after its kinematics k (pair or wall): the elements in LIGGGHTS' order
+// (normal, cohesion, tangential; rolling and twisting inside the tangential element,
+// detail/lsd_coupling.h), adding to fi and fj.
+template<bool kWet, class Model, class Data>
+WETDEM_HOT_INLINE void touching_elements(Model &cm, Data &c,
+                                         const wetdem::kinematics::PairVelocity &k,
+                                         LIGGGHTS::ContactModels::ForceData &fi,
+                                         LIGGGHTS::ContactModels::ForceData &fj)
+{
+  c.vn = k.vn;
+  c.deltan = k.deltan;
+  c.cri = k.cri;
+  c.crj = k.crj;
+  c.vtr1 = k.vt[0];
+  c.vtr2 = k.vt[1];
+  c.vtr3 = k.vt[2];
+  cm.normal_model().contact(c, fi, fj);
+  CohesionStep<kWet>::contact(cm.cohesion_model(), c, fi, fj);
+  cm.tangential_model().contact(c, fi, fj);
+}
+
 }  // namespace wetdem_liggghts
 
 namespace wetpack {
@@ -555,18 +576,11 @@ private:
     c.mi = mi;
     c.mj = mj;
     c.meff = mi * mj / (mi + mj);
-    const wetdem::kinematics::PairVelocity k = wetdem::kinematics::pair_velocity(
-        c.v_i, c.v_j, c.omega_i, c.omega_j, c.en, c.delta, r, rinv, c.radi, c.radj, c.radsum);
-    c.vn = k.vn;
-    c.deltan = k.deltan;
-    c.cri = k.cri;
-    c.crj = k.crj;
-    c.vtr1 = k.vt[0];
-    c.vtr2 = k.vt[1];
-    c.vtr3 = k.vt[2];
-    cm.normal_model().contact(c, fi, fj);
-    wetdem_liggghts::CohesionStep<kWet>::contact(cm.cohesion_model(), c, fi, fj);
-    cm.tangential_model().contact(c, fi, fj);
+    wetdem_liggghts::touching_elements<kWet>(
+        cm, c,
+        wetdem::kinematics::pair_velocity(c.v_i, c.v_j, c.omega_i, c.omega_j, c.en, c.delta, r,
+                                          rinv, c.radi, c.radj, c.radsum),
+        fi, fj);
   }
 
   // not touching, inside the contact distance factor: the order of LIGGGHTS' surfacesClose
@@ -748,18 +762,11 @@ private:
       ForceData fi, fj;
       if (dn <= 0) {
         // the wall branch of SurfaceModel<SURFACE_DEFAULT>::surfacesIntersect
-        const wetdem::kinematics::PairVelocity k = wetdem::kinematics::wall_velocity(
-            c.v_i, c.v_j, c.omega_i, c.en, c.delta, c.r, rinv, radi, overlap);
-        c.vn = k.vn;
-        c.deltan = k.deltan;
-        c.cri = k.cri;
-        c.crj = k.crj;
-        c.vtr1 = k.vt[0];
-        c.vtr2 = k.vt[1];
-        c.vtr3 = k.vt[2];
-        cm.normal_model().contact(c, fi, fj);
-        wetdem_liggghts::CohesionStep<kWet>::contact(cm.cohesion_model(), c, fi, fj);
-        cm.tangential_model().contact(c, fi, fj);
+        wetdem_liggghts::touching_elements<kWet>(
+            cm, c,
+            wetdem::kinematics::wall_velocity(c.v_i, c.v_j, c.omega_i, c.en, c.delta, c.r, rinv,
+                                              radi, overlap),
+            fi, fj);
         wetdem_liggghts::add_force_torque(f[ip], torque[ip], fi);
       } else {
         c.deltan = overlap;

@@ -32,10 +32,6 @@ struct ContactLanes {
   // the values read), force and torque on i and on j [N], [N m]
   double tout[kTangentialSlots][W], rout[kRollingSlots][W], fresh[W];
   double Fi[3][W], Fj[3][W], Ti[3][W], Tj[3][W];
-  // out with kSplit (a cohesion element acts between the normal and the tangential one): Fi, Fj
-  // hold the normal element's force only; the tangential force on i, the unit normal, v_n [m/s]
-  // and m* [kg] for the cohesion element
-  double Ft[3][W], en[3][W], vn[W], meff[W];
 
   // finite values in every lane, so that lanes left unused by a partial batch compute harmless
   // numbers
@@ -50,8 +46,8 @@ struct ContactLanes {
   }
 };
 
-// Every lane of b: the step `now` (as a double), time step dt [s]. kSplit: see ContactLanes.
-template<bool kSplit, int W>
+// Every lane of b: the step `now` (as a double), time step dt [s].
+template<int W>
 WETDEM_HOT_INLINE void contact_lanes(const NormalLSD &normal, const TangentialLSD &tangential,
                                      const RollingLSD &rolling, double now, double dt,
                                      ContactLanes<W> &__restrict b)
@@ -92,17 +88,7 @@ WETDEM_HOT_INLINE void contact_lanes(const NormalLSD &normal, const TangentialLS
       Fi[c] = 0.0 + ns.Fn * en[c];
       Fj[c] = 0.0 - ns.Fn * en[c];
     }
-    if (kSplit) {
-      add_tangential_torques(en, Ft, M, k.cri, k.crj, Ti, Tj);
-      for (int c = 0; c < 3; ++c) {
-        b.Ft[c][l] = Ft[c];
-        b.en[c][l] = en[c];
-      }
-      b.vn[l] = k.vn;
-      b.meff[l] = meff;
-    } else {
-      add_tangential_pair(en, Ft, M, k.cri, k.crj, Fi, Fj, Ti, Tj);
-    }
+    add_tangential_pair(en, Ft, M, k.cri, k.crj, Fi, Fj, Ti, Tj);
     for (int s = 0; s < kTangentialSlots; ++s) b.tout[s][l] = tout[s];
     for (int s = 0; s < kRollingSlots; ++s) b.rout[s][l] = rout[s];
     for (int c = 0; c < 3; ++c) {

@@ -94,12 +94,12 @@ TEST(LsdContactLanes, EveryLaneEqualsTheContactEvaluatedAloneBitForBit)
     b.clear();
     Pair pairs[8];
     for (int l = 0; l < 8; ++l) put(b, l, pairs[l] = draw(rng, now));
-    lsd::contact_lanes<false>(kNormal, kTangential, kRolling, now, kDt, b);
+    lsd::contact_lanes(kNormal, kTangential, kRolling, now, kDt, b);
     for (int l = 0; l < 8; ++l) {
       lsd::ContactLanes<1> one;
       one.clear();
       put(one, 0, pairs[l]);
-      lsd::contact_lanes<false>(kNormal, kTangential, kRolling, now, kDt, one);
+      lsd::contact_lanes(kNormal, kTangential, kRolling, now, kDt, one);
       ++contacts;
       bool ok = true;
       for (int c = 0; c < 3; ++c)
@@ -121,7 +121,7 @@ TEST(LsdContactLanes, PairForcesObeyNewtonsThirdLawAndConserveAngularMomentum)
     b.clear();
     Pair pairs[8];
     for (int l = 0; l < 8; ++l) put(b, l, pairs[l] = draw(rng, 50.0));
-    lsd::contact_lanes<false>(kNormal, kTangential, kRolling, 50.0, kDt, b);
+    lsd::contact_lanes(kNormal, kTangential, kRolling, 50.0, kDt, b);
     for (int l = 0; l < 8; ++l) {
       const double *d = pairs[l].d;
       const double Fi[3] = {b.Fi[0][l], b.Fi[1][l], b.Fi[2][l]};
@@ -145,7 +145,7 @@ TEST(LsdContactLanes, ANewContactStartsFromRelaxedSpringsAndStampsTheStep)
   Pair p = draw(rng, 10.0);
   p.tin[lsd::kTangentialStampSlot] = 0.0;  // never seen
   put(b, 3, p);
-  lsd::contact_lanes<false>(kNormal, kTangential, kRolling, 10.0, kDt, b);
+  lsd::contact_lanes(kNormal, kTangential, kRolling, 10.0, kDt, b);
   EXPECT_EQ(b.tout[lsd::kTangentialStampSlot][3], lsd::contact_stamp(10.0));
   // relaxed spring + one step of the tangential velocity (or less, when it slides)
   const double xi2 =
@@ -182,7 +182,7 @@ TEST(LsdContactLanes, OnlyAFreshContactChangesTheConstantsOfItsHistory)
       p[l] = draw(rng, now);
       put(b, l, p[l]);
     }
-    lsd::contact_lanes<false>(kNormal, kTangential, kRolling, now, kDt, b);
+    lsd::contact_lanes(kNormal, kTangential, kRolling, now, kDt, b);
     for (int l = 0; l < 8; ++l) {
       const bool is_new = p[l].tin[lsd::kTangentialStampSlot] != lsd::contact_stamp(now - 1.0);
       EXPECT_EQ(b.fresh[l], is_new ? 1.0 : 0.0);
@@ -196,34 +196,4 @@ TEST(LsdContactLanes, OnlyAFreshContactChangesTheConstantsOfItsHistory)
   }
   EXPECT_GT(fresh, 50);
   EXPECT_GT(continuing, 200);
-}
-
-// With a cohesion element between them, the lanes hand out the normal force and the tangential
-// force apart: their sum, taken in LIGGGHTS' order ((0 + F_n n) + F_t), is the pair force of the
-// batch without cohesion, bit for bit; the torques and histories are the same.
-TEST(LsdContactLanes, SplitLanesAddUpToTheWholePairForce)
-{
-  std::mt19937_64 rng(31);
-  for (int batch = 0; batch < 100; ++batch) {
-    lsd::ContactLanes<8> whole, split;
-    whole.clear();
-    split.clear();
-    for (int l = 0; l < 8; ++l) {
-      const Pair p = draw(rng, 7.0);
-      put(whole, l, p);
-      put(split, l, p);
-    }
-    lsd::contact_lanes<false>(kNormal, kTangential, kRolling, 7.0, kDt, whole);
-    lsd::contact_lanes<true>(kNormal, kTangential, kRolling, 7.0, kDt, split);
-    for (int l = 0; l < 8; ++l) {
-      for (int c = 0; c < 3; ++c) {
-        EXPECT_TRUE(same(split.Fi[c][l] + split.Ft[c][l], whole.Fi[c][l]));
-        EXPECT_TRUE(same(split.Fj[c][l] - split.Ft[c][l], whole.Fj[c][l]));
-        EXPECT_TRUE(same(split.Ti[c][l], whole.Ti[c][l]));
-        EXPECT_TRUE(same(split.Tj[c][l], whole.Tj[c][l]));
-      }
-      for (int s = 0; s < lsd::kTangentialSlots; ++s)
-        EXPECT_TRUE(same(split.tout[s][l], whole.tout[s][l]));
-    }
-  }
 }

@@ -7,18 +7,19 @@
 // PairGranHookeHistory::compute):
 //   1. d = x_i - x_j, r^2 and r_i + r_j from the atom arrays; nothing else is touched before the
 //      squared-distance test, and a pair beyond the contact range costs those few operations;
-//   2. with one set of coefficients for every type pair and every element on (pass_batched, the
-//      pack's cases): touching pairs are gathered into a batch of kLanes and evaluated side by
-//      side by the vectorised kernels/lsd_contact_lanes.h (kinematics, normal, tangential,
-//      rolling and twisting elements: kernels/lsd_contact.h, which the adapters call too);
-//      pairs inside the liquid bridge's range that do not touch wait in the batch; a full batch
-//      is written back pair by pair in the order of the list: the cohesion element (scalar,
-//      between the normal and the tangential force), the history, the forces and torques;
-//   3. otherwise (pass): a touching pair fills a lean record (LeanContact, below) with exactly
-//      the members the elements read and calls the adapters' element functions in LIGGGHTS'
-//      order (NormalModel<LSD>::contact, CohesionModel<COHESION_LIQUID_BRIDGE>::contact,
-//      TangentialModel<TANGENTIAL_LSD>::contact), the history read and written in place; a pair
-//      inside the interaction range but not touching calls the elements' close functions.
+//   2. dry, with one set of coefficients for every type pair and every element on (pass_batched,
+//      the pack's dry cases): touching pairs are gathered into a batch of kLanes and evaluated
+//      side by side by the vectorised kernels/lsd_contact_lanes.h (kinematics, normal,
+//      tangential, rolling and twisting elements: kernels/lsd_contact.h, which the adapters call
+//      too); pairs inside the contact distance factor that do not touch wait in the batch; a full
+//      batch is written back pair by pair in the order of the list: the history, the forces and
+//      torques;
+//   3. otherwise (pass; every wet pass): a touching pair fills a lean record (LeanContact,
+//      below) with exactly the members the elements read and calls the adapters' element
+//      functions in LIGGGHTS' order (NormalModel<LSD>::contact,
+//      CohesionModel<COHESION_LIQUID_BRIDGE>::contact, TangentialModel<TANGENTIAL_LSD>::contact),
+//      the history read and written in place; a pair inside the interaction range but not
+//      touching calls the elements' close functions.
 // The physics, the order of the floating-point operations and the order of the sums into each
 // particle's force are LIGGGHTS' loop's; the trajectories of the loops are bit-identical
 // (tests/scenes/loop/test_contact_loop.py).
@@ -34,6 +35,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <type_traits>
 #include "atom.h"
 #include "fix_wall_gran.h"
 #include "comm.h"
@@ -234,30 +236,43 @@ struct FastPairLoop<LIGGGHTS::ContactModels::ContactModel<LIGGGHTS::ContactModel
       return false;
     }
     pg->evflag = pg->vflag_fdotr = 0;
-    const wetdem::TangentialLSD *mt = NULL;
-    const wetdem::RollingLSD *mr = NULL;
-    const wetdem::NormalLSD *mn = cm.normal_model().uniform_coefficients();
-    // wet passes run contact by contact: the wet step is bound by memory traffic, and the
-    // batch's copies into lanes cost more time than its fewer instructions save (full drum, 1
-    // rank, median of 5 interleaved runs of 200 steps: wet 0.057 s/step contact by contact,
-    // 0.063 batched, 0.059 LIGGGHTS' generic loop; dry 0.031 batched, 0.037 contact by contact)
-    if (!kWet && mn && cm.tangential_model().uniform_coefficients_all_on(mt, mr)) {
-      char how[80];
-      snprintf(how, sizeof how, "batched (%d contacts at a time, %s)", kLanes, WETPACK_SIMD_NAME);
-      wetdem_liggghts::report_contact_loop(lmp, true, NULL, said_fast, said_generic, how);
-      pass_batched(lmp, pg, cm, *mn, *mt, *mr);
-    } else {
-      wetdem_liggghts::report_contact_loop(
-          lmp, true, NULL, said_fast, said_generic,
-          kWet ? "contact by contact (wet: faster than batched for the memory-bound wet step)"
-               : "contact by contact (the coefficients differ between type pairs or an element "
-                 "is off)");
-      pass(lmp, pg, cm);
-    }
+    if (batched(std::integral_constant<bool, !kWet>(), lmp, pg, cm, said_fast, said_generic))
+      return true;
+    wetdem_liggghts::report_contact_loop(
+        lmp, true, NULL, said_fast, said_generic,
+        kWet ? "contact by contact (wet: faster than batched for the memory-bound wet step)"
+             : "contact by contact (the coefficients differ between type pairs or an element "
+               "is off)");
+    pass(lmp, pg, cm);
     return true;
   }
 
 private:
+  // Wet passes run contact by contact: the wet step is bound by memory traffic, and a batch's
+  // copies into lanes cost more time than its fewer instructions save (full drum, 1 rank, median
+  // of 5 interleaved runs of 200 steps: wet 0.057 s/step contact by contact, 0.063 batched, 0.059
+  // LIGGGHTS' generic loop; dry 0.031 batched, 0.037 contact by contact).
+  static bool batched(std::false_type /*wet*/, LAMMPS_NS::LAMMPS *, LAMMPS_NS::PairGran *, Model &,
+                      bool &, bool &)
+  {
+    return false;
+  }
+
+  // A dry pass with one set of coefficients and every element on runs batched.
+  static bool batched(std::true_type /*dry*/, LAMMPS_NS::LAMMPS *lmp, LAMMPS_NS::PairGran *pg,
+                      Model &cm, bool &said_fast, bool &said_generic)
+  {
+    const wetdem::TangentialLSD *mt = NULL;
+    const wetdem::RollingLSD *mr = NULL;
+    const wetdem::NormalLSD *mn = cm.normal_model().uniform_coefficients();
+    if (!mn || !cm.tangential_model().uniform_coefficients_all_on(mt, mr)) return false;
+    char how[80];
+    snprintf(how, sizeof how, "batched (%d contacts at a time, %s)", kLanes, WETPACK_SIMD_NAME);
+    wetdem_liggghts::report_contact_loop(lmp, true, NULL, said_fast, said_generic, how);
+    pass_batched(lmp, pg, cm, *mn, *mt, *mr);
+    return true;
+  }
+
   // One pass over the half neighbour list with the elements' begin/end-of-pass work (the liquid
   // bridge's bridge counts): visit(i, j, jj, dx, dy, dz, rsq, radsum, touching) for every pair
   // inside the interaction range (touching, or inside the contact distance factor), in the
@@ -353,13 +368,12 @@ private:
         [] {});
   }
 
-  // The pass when one set of coefficients holds for every type pair and every element is on
-  // (the pack's cases). Touching pairs are collected into batches of kLanes and evaluated side
-  // by side (kernels/lsd_contact_lanes.h, vectorised); pairs inside the liquid bridge's range
-  // that do not touch wait in the same batch for their scalar close(). At a flush every pair's
-  // cohesion element (scalar, between the normal and the tangential one), history, forces and
-  // torques are written in the order of the neighbour list, so that every sum is LIGGGHTS'
-  // loop's and the results are its bits.
+  // The dry pass when one set of coefficients holds for every type pair and every element is on
+  // (the pack's dry cases). Touching pairs are collected into batches of kLanes and evaluated
+  // side by side (kernels/lsd_contact_lanes.h, vectorised); pairs inside the contact distance
+  // factor that do not touch wait in the same batch for their scalar close(). At a flush every
+  // pair's history, forces and torques are written in the order of the neighbour list, so that
+  // every sum is LIGGGHTS' loop's and the results are its bits.
   static constexpr int kLanes = 8;
 
   static void pass_batched(LAMMPS_NS::LAMMPS *lmp, LAMMPS_NS::PairGran *pg, Model &cm,
@@ -473,7 +487,7 @@ private:
     void flush()
     {
       if (m == 0) return;
-      if (n > 0) wetdem::lsd::contact_lanes<kWet>(mn, mt, mr, now, dt, lanes);
+      if (n > 0) wetdem::lsd::contact_lanes(mn, mt, mr, now, dt, lanes);
       for (int k = 0; k < m; ++k) {
         const Entry &e = entries[k];
         LIGGGHTS::ContactModels::ForceData fi, fj;
@@ -517,9 +531,8 @@ private:
       c.omega_j = atom->omega[e.j];
     }
 
-    // a touching pair's history, flags and force/torque from its lane (and, wet, the cohesion
-    // element between the normal and the tangential force, as LIGGGHTS' loop orders them); the
-    // blocks' constants only when the contact formed at this step (else they are unchanged)
+    // a touching pair's history, flags and force/torque from its lane; the blocks' constants only
+    // when the contact formed at this step (else they are unchanged)
     WETDEM_HOT_INLINE void write_touching(const Entry &e, LIGGGHTS::ContactModels::ForceData &fi,
                                           LIGGGHTS::ContactModels::ForceData &fj)
     {
@@ -542,19 +555,6 @@ private:
         fj.delta_F[c] = b.Fj[c][l];
         fi.delta_torque[c] = b.Ti[c][l];
         fj.delta_torque[c] = b.Tj[c][l];
-      }
-      if (kWet) {
-        wetdem_liggghts::LeanContact c;
-        const double d[3] = {b.d[0][l], b.d[1][l], b.d[2][l]};
-        lean_contact(e, d, b.rsq[l], c);
-        c.meff = b.meff[l];
-        c.vn = b.vn[l];
-        for (int k = 0; k < 3; ++k) c.en[k] = b.en[k][l];
-        wetdem_liggghts::CohesionStep<kWet>::contact(cm.cohesion_model(), c, fi, fj);
-        for (int k = 0; k < 3; ++k) {
-          fi.delta_F[k] += b.Ft[k][l];
-          fj.delta_F[k] -= b.Ft[k][l];
-        }
       }
     }
   };

@@ -414,3 +414,74 @@ def pattern_spectrum_figure(results: List[Dict], path: Optional[Path] = None, dp
     if path is not None:
         fig.savefig(path, dpi=dpi)
     return fig
+
+
+def liquid_figure(
+    frame: ParticleFrame,
+    held_content: np.ndarray,
+    rows: Sequence[Dict],
+    content: float,
+    species: SpeciesSpec,
+    geometry: DrumGeometry,
+    title: str = "",
+    path: Optional[Path] = None,
+    dpi: int = 150,
+):
+    """Where the liquid sits (drumpost.liquid): (a) one frame's particles coloured by the liquid
+    they hold over the starting content c_0; (b) per radial ring and species the held and the
+    film content over c_0 (means with their 95 % intervals when ``rows`` are an ensemble's)."""
+    fig = Figure(figsize=(11.0, 4.8))
+    ax, bx = fig.subplots(1, 2, gridspec_kw={"width_ratios": [1.0, 1.15]})
+    xz = geometry.project(frame.pos) * 1e3
+    d = 2e3 * species.radii(frame)
+    order = np.argsort(-geometry.axial(frame.pos), kind="stable")
+    norm = Normalize(0.0, 2.0)
+    ec = EllipseCollection(
+        d[order],
+        d[order],
+        np.zeros(frame.n),
+        units="xy",
+        offsets=xz[order],
+        offset_transform=ax.transData,
+        array=held_content[order] / content,
+        cmap="RdBu_r",
+        norm=norm,
+        edgecolors="none",
+        zorder=2,
+    )
+    ax.add_collection(ec)
+    draw_drum(ax, geometry)
+    fig.colorbar(ec, ax=ax, shrink=0.8, label="liquid held / starting content $c_0$")
+    ax.set_title(f"(a) step {frame.step}", fontsize=10)
+    for sp, col in (("small", "#d08c00"), ("large", LARGE_COLOUR)):
+        mine = [r for r in rows if r["species"] == sp and r["ring"] != "all"]
+        x = np.array([0.5 * (r["r_in/R"] + r["r_out/R"]) for r in mine])
+        for key, style, name in (("held_content", "-o", "held"), ("film_content", "--s", "film")):
+            y = np.array([r[key] for r in mine]) / content
+            lo = np.array([r.get(f"{key}_low", np.nan) for r in mine]) / content
+            hi = np.array([r.get(f"{key}_high", np.nan) for r in mine]) / content
+            err = np.vstack([y - lo, hi - y])
+            bx.errorbar(
+                x,
+                y,
+                yerr=np.where(np.isfinite(err), err, 0.0),
+                fmt=style,
+                color=col,
+                ms=5,
+                capsize=3,
+                mfc=col if name == "held" else "white",
+                label=f"{sp}, {name}",
+            )
+    bx.axhline(1.0, color="#888888", ls=":", lw=1.2, label="static film ($c = c_0$)")
+    bx.set_xlabel("radial ring centre r / R")
+    bx.set_ylabel("content / $c_0$ (mean, 95 % interval)")
+    bx.set_xlim(0.0, 1.0)
+    bx.grid(alpha=0.3)
+    bx.legend(frameon=False, fontsize=8, ncol=2)
+    bx.set_title("(b) per species and radial ring", fontsize=10)
+    if title:
+        fig.suptitle(title, fontsize=11)
+    fig.tight_layout()
+    if path is not None:
+        fig.savefig(path, dpi=dpi)
+    return fig

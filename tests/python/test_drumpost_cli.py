@@ -20,6 +20,7 @@ SUBCOMMANDS = [
     "animate",
     "forces",
     "pattern",
+    "liquid",
     "validate",
     "report",
     "vtk",

@@ -14,6 +14,7 @@ from . import (
     animate,
     forces,
     info,
+    liquid,
     pattern,
     report,
     segregation,
@@ -29,7 +30,19 @@ validation, reports and ParaView files. Lengths in m on input, mm in figures. Se
 docs/postprocessing.md."""
 
 #: the commands, in the order ``drumpost --help`` lists them
-COMMANDS = (segregation, stages, snapshot, animate, forces, pattern, validate, report, vtk, info)
+COMMANDS = (
+    segregation,
+    stages,
+    snapshot,
+    animate,
+    forces,
+    pattern,
+    liquid,
+    validate,
+    report,
+    vtk,
+    info,
+)
 
 
 def build_parser() -> argparse.ArgumentParser:

@@ -7,6 +7,7 @@ writes the same dumps."""
 
 from __future__ import annotations
 
+import csv
 import math
 import re
 import shutil
@@ -38,7 +39,13 @@ def liquid_at_insertion(rundir: Path) -> float:
 def migration_run(tmp_path_factory) -> tuple[Path, str]:
     work = tmp_path_factory.mktemp("drum_wet_migration")
     rundir, out = do.run_case(
-        "drum_wet", do.PRESET, work, 2, "lsd", "primitive", extra=("-var", "liquid_migration", "1")
+        "drum_wet",
+        do.PRESET,
+        work,
+        2,
+        "lsd",
+        "primitive",
+        extra=("-var", "liquid_migration", "1", "-var", "dump_liquid", "1"),
     )
     return rundir, out
 
@@ -55,6 +62,23 @@ def test_budget_constant_and_equal_to_the_inserted_liquid(migration_run):
         assert total == pytest.approx(expected, rel=1e-12, abs=0.0), step
         assert films >= 0.0 and bridges >= 0.0
     assert max(r[3] for r in rows) > 0.1 * expected, "no liquid in bridges: nothing migrated"
+
+
+def test_drumpost_liquid_finds_the_whole_liquid_in_the_last_frame(migration_run, tmp_path):
+    # drumpost liquid reads the dumped films and bridge shares: over the whole bed they hold the
+    # liquid set at insertion, c of the particles' volume (to the dump's 6 digits), part of it in
+    # bridges
+    from drumpost._cli import main
+
+    rundir, _ = migration_run
+    out = tmp_path / "liquid.csv"
+    assert main(["liquid", str(rundir), "--csv", str(out), "--no-progress"]) == 0
+    rows = {(r["species"], r["ring"]): r for r in csv.DictReader(out.open())}
+    assert float(rows["both", "all"]["held_content"]) == pytest.approx(CONTENT, rel=2e-5)
+    assert float(rows["small", "all"]["share"]) + float(rows["large", "all"]["share"]) == (
+        pytest.approx(1.0, rel=1e-12)
+    )
+    assert float(rows["both", "all"]["film_content"]) < CONTENT  # some liquid is in bridges
 
 
 def test_mesh_walls_keep_the_budget(tmp_path):

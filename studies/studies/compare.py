@@ -42,12 +42,14 @@ from .trend import CASES, Source, TrendError, case_row, json_ready, parse_source
 MEASURES: tuple[tuple[str, str], ...] = (
     ("S_ss [-]", "steady S"),
     ("t_ss [rev]", "time to steady state [rev]"),
+    ("fast-fall share [-]", "share of the drop in the fast stage"),
     ("mode amplitude [-]", "angular-mode amplitude"),
     ("core contrast [-]", "core contrast"),
     ("coordination number [-]", "coordination number"),
     ("share above mean [-]", "contacts above the mean force"),
     ("mean contact force [m_s g]", "mean contact force [m_s g]"),
     ("bridges per particle [-]", "bridges per particle"),
+    ("mean bridge force [m_s g]", "mean bridge force [m_s g]"),
     ("bridge / contact force [-]", "bridge / contact force"),
 )
 SAME = ("preset", "D", "revolutions", "seed_pairs", "cell")

@@ -4,12 +4,14 @@ folder (`studies findings`), and the weighted fits over the scales that predict 
 
 Per case and scale: steady S ± SE and its window (plateaus.csv: the SE of the ensemble mean, or
 for one member the SE of its time average); time to steady state = start of each member's own
-steady window (members.csv `window`), mean ± SE over the members that reached it; the pattern
-classes (members.csv `pattern`); dominant angular-mode amplitude and core contrast over the
+steady window (members.csv `window`), mean ± SE over the members that reached it; the share of
+the drop S_0 - S_ss removed in the fast stage (members.csv `fast_share`); the pattern classes
+(members.csv `pattern`); dominant angular-mode amplitude and core contrast over the
 members with a pattern.csv row; coordination number, share of contacts above the mean force,
 mean and max contact force in units of the small bead's weight m_s g, and for wet bridges per
-particle and mean bridge force / mean contact force (force_stats.csv; bridge measures only from
-complete bridge lists). Member-spread SEs of a single member are NaN ("n/a").
+particle, the mean bridge force (m_s g) and mean bridge force / mean contact force
+(force_stats.csv; bridge measures only from complete bridge lists). Member-spread SEs of a
+single member are NaN ("n/a").
 
 Scale fits (studies.scalefit, one rule for every measure): steady S dry and wet, their gap
 S_wet - S_dry, the time to steady state and the core contrast per case and wet - dry, each a
@@ -68,6 +70,8 @@ COLUMNS: tuple[tuple[str, str], ...] = (
     ("t_ss [rev]", "time to steady state: start of each member's steady window, mean"),
     ("t_ss SE [rev]", "its standard error over members"),
     ("t_ss members", "members that reached steady state"),
+    ("fast-fall share [-]", "share of the drop S_0 - S_ss removed in the fast stage, mean"),
+    ("fast-fall share SE [-]", "its standard error over members"),
     ("patterns", "final pattern classes of the members (unclassified: no pattern measurable)"),
     ("pattern members", "members with a pattern measurement"),
     ("mode amplitude [-]", "dominant angular-mode amplitude of the large fraction, mean"),
@@ -86,6 +90,8 @@ COLUMNS: tuple[tuple[str, str], ...] = (
     ("bridge members", "wet members with a complete bridge list"),
     ("bridges per particle [-]", "liquid bridges per particle x 2, mean"),
     ("bridges per particle SE [-]", "its standard error over members"),
+    ("mean bridge force [m_s g]", "mean liquid-bridge force / small bead weight, mean"),
+    ("mean bridge force SE [m_s g]", "its standard error over members"),
     ("bridge / contact force [-]", "mean bridge force / mean contact force, mean over members"),
     ("bridge / contact force SE [-]", "its standard error over members"),
     ("m_s g [N]", "small bead weight: density pi/6 d_small^3 gravity of the cases"),
@@ -190,6 +196,7 @@ def _members(folder: Path, src: Source, case: str, plateau: dict) -> tuple[list[
             "start": _num(plateau["window_start"]),
             "reached": plateau["steady_reached"] == "True",
             "pattern": pats[0]["pattern"] if pats else "-",
+            "fast_share": math.nan,  # members.csv only
         }
         return [one], names
     rows = [r for r in read_csv(folder, "members.csv", src) if r["group"] == case]
@@ -204,7 +211,10 @@ def _members(folder: Path, src: Source, case: str, plateau: dict) -> tuple[list[
             start, reached = window_start(r["window"])
         except TrendError as e:
             raise TrendError(f"{folder / 'members.csv'}: {r['member']}: {e}") from None
-        out.append({"start": start, "reached": reached, "pattern": r["pattern"]})
+        fast = _num(r.get("fast_share"))
+        out.append(
+            {"start": start, "reached": reached, "pattern": r["pattern"], "fast_share": fast}
+        )
     return out, {r["member"] for r in rows}
 
 
@@ -243,6 +253,9 @@ def _force_columns(row: dict, case: str, names: set, forces: list[dict], weight:
     row["bridge members"] = len(wet) if case == "wet" else 0
     _pm_columns(row, "bridges per particle [-]", [_num(f["bridges_per_particle"]) for f in wet])
     _pm_columns(
+        row, "mean bridge force [m_s g]", [_num(f["mean_bridge_force"]) / weight for f in wet]
+    )
+    _pm_columns(
         row,
         "bridge / contact force [-]",
         [_num(f["mean_bridge_force"]) / _num(f["mean_contact_force"]) for f in wet],
@@ -273,6 +286,7 @@ def case_row(src: Source, case: str, results: Path) -> dict:
     reached = [m["start"] for m in members if m["reached"]]
     _pm_columns(row, "t_ss [rev]", reached)
     row["t_ss members"] = len(reached)
+    _pm_columns(row, "fast-fall share [-]", [m["fast_share"] for m in members])
     _pattern_columns(row, members, names, pattern)
     weight = small_weight(src.study)
     _force_columns(row, case, names, read_csv(folder, "force_stats.csv", src), weight)

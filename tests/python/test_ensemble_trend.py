@@ -81,6 +81,7 @@ def write_findings(
             members.append(
                 {"group": case, "member": name, "plateau_mean": v, "plateau_se": SE}
                 | {"window": win, "steady_reached": True, "pattern": "moon"}
+                | {"fast_share": 0.6 + 0.05 * j}
             )
             patterns.append(
                 {"label": name, "pattern": "moon", "dominant_amplitude": 0.1 + 0.01 * j}
@@ -138,8 +139,19 @@ def test_forces_are_in_units_of_the_small_bead_weight_and_bridges_only_wet(tmp_p
     assert dry["max contact force [m_s g]"] == pytest.approx(30.0, rel=1e-12)
     assert dry["bridge members"] == 0 and math.isnan(dry["bridge / contact force [-]"])
     assert wet["bridge members"] == 4 and wet["bridge / contact force [-]"] == pytest.approx(0.5)
+    assert wet["mean bridge force [m_s g]"] == pytest.approx(1.5, rel=1e-12)
+    assert math.isnan(dry["mean bridge force [m_s g]"])
     assert dry["mode amplitude [-]"] == pytest.approx(0.115)  # mean of 0.10 .. 0.13
     assert dry["patterns"] == "moon 4/4"
+
+
+def test_fast_fall_share_is_the_mean_of_the_members_shares(tmp_path: Path):
+    doc, _, _ = series(tmp_path, [40.0], [0.3])
+    shares = [0.6 + 0.05 * j for j in range(4)]  # write_findings' members
+    for row in doc["rows"]:
+        assert row["fast-fall share [-]"] == pytest.approx(statistics.mean(shares), rel=1e-12)
+        se = statistics.stdev(shares) / math.sqrt(4)
+        assert row["fast-fall share SE [-]"] == pytest.approx(se, rel=1e-12)
 
 
 def test_one_member_per_case_keeps_the_runs_own_se_and_shows_na(tmp_path: Path):

@@ -17,6 +17,14 @@
 // it; p = 0: halves, as MercuryDPM's LiquidMigrationWillet after Mani, Kadau & Herrmann,
 // Granular Matter, doi:10.1007/s10035-012-0387-3); a wall keeps nothing and gives the whole
 // bridge back to its particle.
+// Walls' ledger. What a particle's film gives to its wall bridges is kept in its ledger L; a
+// wall bridge that ruptures gives back its volume, but never more than L (wall_return). Mesh
+// walls keep a bridge in the contact history of one triangle, and LIGGGHTS may drop that history
+// without a rupture (the particle passes to a triangle that is not coplanar) or copy it to a
+// coplanar neighbour triangle while the old one lives. Once per step L is settled against S, the
+// liquid of the wall bridges evaluated in the last step (settle_wall_ledger): a surplus L - S > 0
+// (a dropped bridge) goes back to the film; a shortfall (a copied bridge) is paid from the film
+// as far as it holds. Film + L is unchanged by both, so a copy never makes liquid.
 #ifndef WETDEM_KERNELS_LIQUID_MIGRATION_H
 #define WETDEM_KERNELS_LIQUID_MIGRATION_H
 
@@ -83,6 +91,27 @@ inline Rupture rupture(double volume, double ra, double rb, double exponent)
   r.give_a = volume * (wa / (wa + wb));
   r.give_b = volume - r.give_a;
   return r;
+}
+
+// A particle's film and ledger [m^3].
+struct WallLedger {
+  double film, ledger;
+};
+
+// The ledger settled against the liquid seen in the particle's wall bridges [m^3] (see above).
+inline WallLedger settle_wall_ledger(double film, double ledger, double seen)
+{
+  const double surplus = ledger - seen;
+  const double pay = surplus >= 0.0 ? surplus : -(film < -surplus ? film : -surplus);
+  return {film + pay, ledger - pay};
+}
+
+// What a ruptured wall bridge of volume v gives back to its particle's film: v, at most the
+// particle's ledger [m^3].
+inline double wall_return(double volume, double ledger)
+{
+  const double v = volume < ledger ? volume : ledger;
+  return v > 0.0 ? v : 0.0;
 }
 
 }  // namespace liquid_migration

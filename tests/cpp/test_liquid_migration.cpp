@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 
 #include "kernels/liquid_bridge_volume.h"
 
@@ -131,4 +132,54 @@ TEST(LiquidMigration, AWallGivesEverythingBack)
   const lm::Rupture r = lm::rupture(f.volume, kR, 0.0, 3.0);
   EXPECT_EQ(r.give_a, f.volume);
   EXPECT_EQ(r.give_b, 0.0);
+}
+
+// A mesh wall's bridge history dropped without a rupture (the ledger holds more than the
+// bridges seen): the surplus goes back to the film. Copied to a neighbour triangle (seen >
+// ledger): the film pays the copy as far as it holds, never below zero. Film + ledger is the
+// same before and after in every case.
+TEST(WallLedger, SettlingMovesLiquidBetweenFilmAndLedgerOnly)
+{
+  const double V = 0.5 * kF0;
+  const lm::WallLedger dropped = lm::settle_wall_ledger(kF0 - V, V, 0.0);
+  EXPECT_EQ(dropped.film, kF0);
+  EXPECT_EQ(dropped.ledger, 0.0);
+  const lm::WallLedger paid = lm::settle_wall_ledger(kF0 - V, V, 2.0 * V);  // film holds V
+  EXPECT_EQ(paid.film, 0.0);
+  EXPECT_EQ(paid.ledger, 2.0 * V);
+  const lm::WallLedger short_of = lm::settle_wall_ledger(0.25 * V, V, 2.0 * V);
+  EXPECT_EQ(short_of.film, 0.0);
+  EXPECT_EQ(short_of.ledger, 1.25 * V);
+  const lm::WallLedger same = lm::settle_wall_ledger(0.3 * V, V, V);
+  EXPECT_EQ(same.film, 0.3 * V);
+  EXPECT_EQ(same.ledger, V);
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(0.0, kF0);
+  for (int k = 0; k < 10000; ++k) {
+    const double film = u(rng), ledger = u(rng), seen = 2.0 * u(rng);
+    const lm::WallLedger w = lm::settle_wall_ledger(film, ledger, seen);
+    EXPECT_GE(w.film, 0.0);
+    EXPECT_NEAR(w.film + w.ledger, film + ledger, 1e-15 * kF0);
+    EXPECT_LE(std::abs(w.ledger - seen), std::abs(ledger - seen) + 1e-15 * kF0);
+  }
+}
+
+// A ruptured wall bridge gives back its volume, at most the ledger: a copied history whose
+// bridge the film could not pay ruptures twice without making liquid.
+TEST(WallLedger, ARupturedWallBridgeGivesBackAtMostTheLedger)
+{
+  const double V = 0.5 * kF0;
+  EXPECT_EQ(lm::wall_return(V, 2.0 * V), V);
+  EXPECT_EQ(lm::wall_return(V, 0.25 * V), 0.25 * V);
+  EXPECT_EQ(lm::wall_return(V, 0.0), 0.0);
+  EXPECT_EQ(lm::wall_return(V, -1e-30), 0.0);
+  // the particle lent V once (ledger V); its history was copied and both copies rupture
+  double film = kF0 - V, ledger = V;
+  for (int copy = 0; copy < 2; ++copy) {
+    const double back = lm::wall_return(V, ledger);
+    film += back;
+    ledger -= back;
+  }
+  EXPECT_EQ(film, kF0);
+  EXPECT_EQ(ledger, 0.0);
 }

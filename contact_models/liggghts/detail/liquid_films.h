@@ -15,7 +15,6 @@
 #ifndef WETDEM_LIQUID_FILMS_H
 #define WETDEM_LIQUID_FILMS_H
 
-#include <algorithm>
 #include <cstdio>
 #include <mpi.h>
 #include "pointers.h"
@@ -205,10 +204,11 @@ public:
   // wall: all)
   __attribute__((noinline)) void give_back(int i, int j, double ri, double rj, bool wall, double V)
   {
-    if (wall) {
-      film_->vector_atom[i] += V;
-      ledger_->vector_atom[i] -= V;
-      inbr_->vector_atom[i] -= V;
+    if (wall) {  // at most what the particle lent (a copied history's bridge is not paid twice)
+      const double back = wetdem::liquid_migration::wall_return(V, ledger_->vector_atom[i]);
+      film_->vector_atom[i] += back;
+      ledger_->vector_atom[i] -= back;
+      inbr_->vector_atom[i] -= back;
       return;
     }
     const bool i_first = atom->tag[i] < atom->tag[j];
@@ -338,14 +338,16 @@ private:
   }
 
   // Wall bridges whose contact history LIGGGHTS dropped without a rupture (a mesh triangle left
-  // behind) were not seen in the last step: their liquid (ledger - seen) goes back to the film.
-  // A copied history (seen > ledger) is paid from the film, as far as it holds.
+  // behind) or copied to a neighbour triangle: the ledger settled against the wall bridges seen in
+  // the last step (kernels/liquid_migration.h settle_wall_ledger; film + ledger unchanged).
   void reconcile_walls(int nlocal)
   {
     double *film = film_->vector_atom, *led = ledger_->vector_atom, *seen = seen_->vector_atom;
     for (int k = 0; k < nlocal; ++k) {
-      film[k] = std::max(0.0, film[k] + (led[k] - seen[k]));
-      led[k] = seen[k];
+      const wetdem::liquid_migration::WallLedger w =
+          wetdem::liquid_migration::settle_wall_ledger(film[k], led[k], seen[k]);
+      film[k] = w.film;
+      led[k] = w.ledger;
       seen[k] = 0.0;
     }
   }

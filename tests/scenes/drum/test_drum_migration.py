@@ -82,14 +82,23 @@ def test_drumpost_liquid_finds_the_whole_liquid_in_the_last_frame(migration_run,
 
 
 def test_mesh_walls_keep_the_budget(tmp_path):
-    """The drum STL as walls (one rank): a wall bridge belongs to one triangle, and LIGGGHTS
-    drops its history when the particle passes to a triangle that is not coplanar; that liquid
-    goes back to the film (docs/liquid-bridge.md "Liquid migration"), the budget stays."""
+    """The drum STL as walls (one rank, 0.2 revolution, 3.4 s: long enough for particles to pass
+    between triangles while bridged to the wall): LIGGGHTS drops a wall bridge's history when the
+    particle passes to a triangle that is not coplanar and copies it to a coplanar neighbour
+    triangle; the particle's ledger settles both (docs/liquid-bridge.md "Liquid migration"), the
+    budget stays."""
     rundir, _ = do.run_case(
-        "drum_wet", do.PRESET, tmp_path, 1, "lsd", "mesh", extra=("-var", "liquid_migration", "1")
+        "drum_wet",
+        do.PRESET,
+        tmp_path,
+        1,
+        "lsd",
+        "mesh",
+        extra=("-var", "liquid_migration", "1", "-var", "revolutions", "0.2")
+        + ("-var", "out_every_rev", "0.01", "-var", "checkpoint_every_rev", "0.2"),
     )
     rows = budget((rundir / "log.liggghts").read_text())
-    assert len(rows) >= 10
+    assert len(rows) >= 20
     expected = liquid_at_insertion(rundir)
     for step, _, _, _, total in rows:
         assert total == pytest.approx(expected, rel=1e-12, abs=0.0), step

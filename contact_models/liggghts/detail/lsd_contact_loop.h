@@ -334,7 +334,9 @@ private:
     traverse(
         lmp, pg, cm,
         [&](int i, int j, int jj, double dx, double dy, double dz, double rsq, double radsum,
-            bool touching) {
+            bool touching) __attribute__((always_inline)) {
+          // inlined into traverse (GCC keeps the wet element calls out of line otherwise: -2.6 %
+          // instructions per wet step of the full drum)
           wetdem_liggghts::LeanContact c;  // one per pair: kept in registers
           c.area_ratio = 1.0;
           c.i = i;

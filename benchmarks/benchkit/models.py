@@ -12,14 +12,16 @@ from .liggghts import SCENES
 from .measure import Variant, as_dict, interleave, ratio
 from .report import Row
 
-# contact-model variants: (name, model, wet, dry walls). Stock easo segfaults on walls in
-# LIGGGHTS 3.8.0, so its walls are dry, and liquid_bridge is compared with it on dry walls too.
+# contact-model variants: (name, model, wet, dry walls, liquid migration). Stock easo segfaults
+# on walls in LIGGGHTS 3.8.0, so its walls are dry, and liquid_bridge is compared with it on dry
+# walls too; lsd_wet_migration moves the liquid (docs/liquid-bridge.md, "Liquid migration").
 MODEL_VARIANTS = (
-    ("lsd_dry", "lsd", 0, 0),
-    ("stock_dry", "stock", 0, 0),
-    ("lsd_wet", "lsd", 1, 0),
-    ("lsd_wet_drywalls", "lsd", 1, 1),
-    ("stock_wet", "stock", 1, 1),
+    ("lsd_dry", "lsd", 0, 0, 0),
+    ("stock_dry", "stock", 0, 0, 0),
+    ("lsd_wet", "lsd", 1, 0, 0),
+    ("lsd_wet_drywalls", "lsd", 1, 1, 0),
+    ("stock_wet", "stock", 1, 1, 0),
+    ("lsd_wet_migration", "lsd", 1, 0, 1),
 )
 # (numerator, denominator, quantity, target)
 COMPARISONS = (
@@ -27,7 +29,13 @@ COMPARISONS = (
     ("lsd_wet_drywalls", "stock_wet", "wet liquid_bridge / stock easo (dry walls)", "<= 1.0"),
     ("lsd_wet", "lsd_dry", "wet / dry (lsd + liquid_bridge)", "<= 1.3"),
     ("stock_wet", "stock_dry", "wet / dry (stock easo)", "info"),
+    ("lsd_wet_migration", "lsd_wet", "liquid migration / static film", "<= 1.15"),
 )
+
+
+def model_vars(model: str, wet: int, drywalls: int, migration: int) -> dict[str, object]:
+    """The scene variables of one contact-model variant."""
+    return {"model": model, "wet": wet, "drywalls": drywalls, "liquid_migration": migration}
 
 
 def scenes(cfg: Config, cache: Path, which: str) -> dict[str, tuple[Path, dict[str, object]]]:
@@ -55,10 +63,7 @@ def scenes(cfg: Config, cache: Path, which: str) -> dict[str, tuple[Path, dict[s
 def group_models(cfg: Config, cache: Path, work: Path, raw: dict) -> list[Row]:
     rows: list[Row] = []
     for scene, (script, base) in scenes(cfg, cache, "both").items():
-        variants = [
-            Variant(n, script, {**base, "model": m, "wet": w, "drywalls": dw})
-            for n, m, w, dw in MODEL_VARIANTS
-        ]
+        variants = [Variant(n, script, {**base, **model_vars(*v)}) for n, *v in MODEL_VARIANTS]
         reps = cfg.bed_reps if scene == "bed" else cfg.reps
         series = interleave(variants, reps, work / "models" / scene, desc=f"models {scene}")
         raw[f"models/{scene}"] = as_dict(series)
@@ -113,11 +118,11 @@ def group_callgrind(cfg: Config, cache: Path, work: Path, raw: dict) -> list[Row
     steps = {"bed": cfg.cg_bed_steps, "demo": cfg.cg_demo_steps}
     for scene, (script, base) in scenes(cfg, cache, "both").items():
         counts: dict[str, dict] = {}
-        for name, m, w, dw in MODEL_VARIANTS:
+        for name, *v in MODEL_VARIANTS:
             try:
                 counts[name] = callgrind.count(
                     script,
-                    {**base, "model": m, "wet": w, "drywalls": dw, "nsteps": steps[scene]},
+                    {**base, **model_vars(*v), "nsteps": steps[scene]},
                     work / "callgrind" / scene / name,
                     annotate=True,
                 )

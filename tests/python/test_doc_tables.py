@@ -29,8 +29,9 @@ def test_the_docs_use_generated_tables_for_the_benchmark_groups():
 
 
 def test_an_edited_number_in_a_region_is_found_stale_and_restored(tmp_path: Path):
-    row = json.loads(tables.RESULTS.read_text())["rows"][0]
-    name = f"bench-{row['group']}-time"
+    rows = json.loads(tables.RESULTS.read_text())["rows"]
+    row = next(r for r in rows if r["group"] == "models" and "loop time" in r["quantity"])
+    name = "bench-models-time"
     good = tables.render(f"# doc\n<!-- table:{name} -->\n<!-- /table -->\n", {})
     value = tables._fmt(row["value"])
     assert f"| {value} |" in good

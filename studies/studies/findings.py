@@ -90,8 +90,9 @@ def _report(argv: list[str], command: str) -> None:
 
 
 def run(study: Study, setting: Setting, results: Path, runs: Path, min_members: int = 2) -> Path:
-    """drumpost report over the dry and wet groups; returns the findings folder."""
-    groups = {c: finished_runs(study, setting, c, results, runs) for c in ("dry", "wet")}
+    """drumpost report over the groups of the study's cases (dry and wet, or one of them);
+    returns the findings folder."""
+    groups = {c: finished_runs(study, setting, c, results, runs) for c in study.cases}
     short = [f"{c}: {len(g)}" for c, g in groups.items() if len(g) < min_members]
     if short:
         raise ValueError(

@@ -61,3 +61,15 @@ def test_findings_need_the_run_folders(tmp_path: Path, capsys):
         (tmp_path / "runs" / "syn" / f"wet_f0.2_k1_s{k}" / "log.liggghts").unlink()
     assert studies_main([*argv, "findings", "syn"]) == 2
     assert "(wet: 0)" in capsys.readouterr().err
+
+
+def test_a_wet_only_study_gets_the_findings_of_its_one_case(tmp_path: Path):
+    argv = _study(tmp_path)
+    config = tmp_path / "studies.toml"
+    config.write_text(CONFIG.replace('cases = ["dry", "wet"]', 'cases = ["wet"]'))
+    assert studies_main([*argv, "findings", "syn"]) == 0
+    out = tmp_path / "results" / "syn" / "findings_f0.2_k1"
+    command = (out / "command.txt").read_text()
+    assert "--group wet " in command and "--group dry" not in command
+    labels = [line.split(",")[0] for line in (out / "plateaus.csv").read_text().splitlines()[1:]]
+    assert labels == ["wet"]

@@ -10,7 +10,7 @@ from typing import Sequence
 from ..config import DEFAULT_CONFIG, ConfigError
 from ..paths import REPO, RESULTS, RUNS
 from ..runner import StudyError
-from . import compare, findings, freeze, report, run, status, trend
+from . import compare, findings, freeze, liquid, report, run, status, trend
 
 DESCRIPTION = """Ensembles of drum runs: members = case (dry|wet) x setting (dt/t_crit, k_n factor)
 x insertion seed.
@@ -34,10 +34,11 @@ EPILOG = """examples:
     studies findings dtkn60                  # the paper's findings, dry vs wet ensembles
     studies trend findings40 dtkn60          # the findings against drum size
     studies compare findings60 fill60        # two ensembles of one drum, B - A
+    studies liquid mig60_on                  # where the liquid sits (liquid migration)
 """
 
 #: the commands, in the order ``studies --help`` lists them
-COMMANDS = (run, status, report, findings, trend, compare, freeze)
+COMMANDS = (run, status, report, findings, liquid, trend, compare, freeze)
 
 
 def build_parser() -> argparse.ArgumentParser:

@@ -23,7 +23,7 @@ OWN_PYTHON = ("postprocess", "studies", "benchmarks", "tests", "cases")
 
 def test_the_commands_are_those_of_the_ensemble_workflow():
     names = [c.NAME for c in COMMANDS]
-    assert names == ["run", "status", "report", "findings", "trend", "compare", "freeze"]
+    assert names == ["run", "status", "report", "findings", "liquid", "trend", "compare", "freeze"]
 
 
 @pytest.mark.parametrize(

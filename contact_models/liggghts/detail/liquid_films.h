@@ -317,22 +317,27 @@ private:
     double **first_hist = pg->listgranhistory->firstdouble;
     const int dnum = pg->dnum();
     LAMMPS_NS::NeighList *list = pg->list;
-    double **x = atom->x;
+    const double *const x0 = atom->x[0];  // contiguous 3-vectors (LAMMPS' Memory::create)
     const double *radius = atom->radius;
     double *dm = demand_->vector_atom;
-    for (int ii = 0; ii < list->inum; ++ii) {
+    const int inum = list->inum;
+    for (int ii = 0; ii < inum; ++ii) {
       const int i = list->ilist[ii];
-      const int *jlist = list->firstneigh[i];
-      for (int jj = 0; jj < list->numneigh[i]; ++jj) {
+      const int *const jlist = list->firstneigh[i];
+      const int jnum = list->numneigh[i];
+      const double xi = x0[3 * i], yi = x0[3 * i + 1], zi = x0[3 * i + 2], radi = radius[i];
+      for (int jj = 0; jj < jnum; ++jj) {
+        // the pair loop's touching test, the same operations (lsd_contact_loop.h traverse)
         const int j = jlist[jj] & NEIGHMASK;
-        const double dx = x[i][0] - x[j][0], dy = x[i][1] - x[j][1], dz = x[i][2] - x[j][2];
+        const double *const xj = x0 + 3 * j;
+        const double dx = xi - xj[0], dy = yi - xj[1], dz = zi - xj[2];
         const double rsq = dx * dx + dy * dy + dz * dz;
-        const double radsum = radius[i] + radius[j];
+        const double radsum = radi + radius[j];
         if (!(rsq < radsum * radsum)) continue;
         if (live(&first_hist[i][dnum * jj])) continue;
-        dm[i] += wetdem::liquid_migration::film_fraction(radius[i], 1.0 / radius[j]);
+        dm[i] += wetdem::liquid_migration::film_fraction(radi, 1.0 / radius[j]);
         if (count_all_j_ || j < nlocal_)
-          dm[j] += wetdem::liquid_migration::film_fraction(radius[j], 1.0 / radius[i]);
+          dm[j] += wetdem::liquid_migration::film_fraction(radius[j], 1.0 / radi);
       }
     }
   }

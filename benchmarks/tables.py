@@ -285,7 +285,47 @@ TABLES: dict[str, Callable[[], str]] = {
     "findings-medium-f0.2_k1": lambda: findings_markdown("medium", "f0.2_k1"),
     "findings-trend": trend_markdown,
     "compare-findings60-fill60": lambda: compare_markdown("findings60", "fill60"),
+    "compare-mig60_off-mig60_on": lambda: compare_markdown("mig60_off", "mig60_on"),
+    "liquid-mig60_on": lambda: liquid_markdown("mig60_on", "f0.2_k1"),
 }
+
+
+def liquid_markdown(study: str, setting: str) -> str:
+    """Where the liquid sits at the end of a study's wet members (studies liquid)."""
+    path = REPO / "studies" / "results" / study / f"liquid_{setting}" / "liquid.csv"
+    if not path.is_file():
+        return f"(no liquid distribution yet: studies liquid {study})"
+    with open(path, newline="") as fh:
+        rows = {(r["species"], r["ring"]): r for r in csv.DictReader(fh)}
+
+    def cell(sp: str, ring: str, key: str) -> str:
+        r = rows[sp, ring]
+        c0 = float(r["c_0"])
+        if not r[key]:
+            return "—"
+        lo, hi = r[f"{key}_low"], r[f"{key}_high"]
+        ci = f" [{float(lo) / c0:.2f}, {float(hi) / c0:.2f}]" if lo and hi else ""
+        return f"{float(r[key]) / c0:.2f}{ci}"
+
+    rings = [k for sp, k in rows if sp == "both"]
+    head = "| ring r / R | beads (mean) | small: held / c₀ | large: held / c₀ | all: held / c₀ |"
+    head += " small: film / c₀ | large: film / c₀ |"
+    lines = [head, "|---|---|---|---|---|---|---|"]
+    for k in rings:
+        r = rows["both", k]
+        name = "whole bed" if k == "all" else f"{float(r['r_in/R']):.1f}–{float(r['r_out/R']):.1f}"
+        lines.append(
+            f"| {name} | {float(r['particles']):.0f} | {cell('small', k, 'held_content')} | "
+            f"{cell('large', k, 'held_content')} | {cell('both', k, 'held_content')} | "
+            f"{cell('small', k, 'film_content')} | {cell('large', k, 'film_content')} |"
+        )
+    members = rows["both", "all"]["members"]
+    lines.append("")
+    lines.append(
+        f"*{study}: the last frame of {members} wet members; mean over the members and its 95 % "
+        f"interval (Student t); `studies liquid {study}`.*"
+    )
+    return "\n".join(lines)
 
 
 def doc_files() -> list[Path]:

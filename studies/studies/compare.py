@@ -272,7 +272,8 @@ def figure(doc: dict, config: Path, results: Path, path: Path) -> None:
 
     srcs = [parse_source(doc["A"], config), parse_source(doc["B"], config)]
     cases = [c["case"] for c in doc["cases"]]
-    fig, axes = plt.subplots(1, len(cases), figsize=(5.2 * len(cases), 3.8), sharey=True)
+    width = max(6.4, 5.2 * len(cases))
+    fig, axes = plt.subplots(1, len(cases), figsize=(width, 4.4), sharey=True)
     axes = np.atleast_1d(axes)
     for ax, c in zip(axes, doc["cases"]):
         case = c["case"]
@@ -288,9 +289,10 @@ def figure(doc: dict, config: Path, results: Path, path: Path) -> None:
         ax.set_xlabel("revolutions")
         ax.grid(alpha=0.3)
     axes[0].set_ylabel("segregation index S (mean ± SE)")
-    if axes[0].get_legend_handles_labels()[0]:
-        axes[0].legend(frameon=False, fontsize=8)
-    fig.tight_layout()
+    handles, labels = axes[0].get_legend_handles_labels()
+    if handles:  # below the panels: the labels name the studies' variables
+        fig.legend(handles, labels, loc="lower center", frameon=False, fontsize=8)
+    fig.tight_layout(rect=(0.0, 0.12, 1.0, 1.0))
     path.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(path, dpi=130)
     plt.close(fig)

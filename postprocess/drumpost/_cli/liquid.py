@@ -83,7 +83,7 @@ def run(a) -> int:
     if a.csv:
         cols = ["species", "ring", "r_in/R", "r_out/R", "members", "particles"]
         cols += [f"{v}{s}" for v in VALUES for s in ("", "_low", "_high")]
-        write_csv(a.csv, rows, cols, force=True)
+        write_csv(a.csv, [{**r, "c_0": content} for r in rows], [*cols, "c_0"], force=True)
     if a.plot:
         from ..plots import liquid_figure
 

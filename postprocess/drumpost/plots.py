@@ -53,18 +53,31 @@ def draw_drum(ax, geometry: DrumGeometry, pad: float = 0.04) -> None:
 
 
 def draw_particles(
-    ax, frame: ParticleFrame, species: SpeciesSpec, geometry: DrumGeometry, alpha: float = 1.0
-) -> None:
-    """Particles as true-size circles, the ones nearest the viewer (smallest axial coord) on top."""
+    ax,
+    frame: ParticleFrame,
+    species: SpeciesSpec,
+    geometry: DrumGeometry,
+    alpha: float = 1.0,
+    values: Optional[np.ndarray] = None,
+    cmap: Optional[str] = None,
+    norm: Optional[Normalize] = None,
+) -> Optional[EllipseCollection]:
+    """Particles as true-size circles, the ones nearest the viewer (smallest axial coord) on top,
+    coloured by species, or by ``values`` (one per particle) through ``cmap`` and ``norm``."""
     if frame.n == 0:
-        return
+        return None
     xz = geometry.project(frame.pos) * 1e3
     d = 2e3 * species.radii(frame)
-    large = species.is_large(frame)
     order = np.argsort(-geometry.axial(frame.pos), kind="stable")
-    # one RGBA row per particle from the two species colours (not one colour name each,
-    # which matplotlib would convert particle by particle)
-    cols = to_rgba_array([SMALL_COLOUR, LARGE_COLOUR])[large[order].astype(np.intp)]
+    if values is None:
+        # one RGBA row per particle from the two species colours (not one colour name each,
+        # which matplotlib would convert particle by particle)
+        large = species.is_large(frame)
+        style = {
+            "facecolors": to_rgba_array([SMALL_COLOUR, LARGE_COLOUR])[large[order].astype(np.intp)]
+        }
+    else:
+        style = {"array": values[order], "cmap": cmap, "norm": norm}
     ec = EllipseCollection(
         d[order],
         d[order],
@@ -72,12 +85,13 @@ def draw_particles(
         units="xy",
         offsets=xz[order],
         offset_transform=ax.transData,
-        facecolors=cols,
         edgecolors="none",
         alpha=alpha,
         zorder=2,
+        **style,
     )
     ax.add_collection(ec)
+    return ec
 
 
 def particle_figure(
@@ -432,24 +446,15 @@ def liquid_figure(
     film content over c_0 (means with their 95 % intervals when ``rows`` are an ensemble's)."""
     fig = Figure(figsize=(11.0, 4.8))
     ax, bx = fig.subplots(1, 2, gridspec_kw={"width_ratios": [1.0, 1.15]})
-    xz = geometry.project(frame.pos) * 1e3
-    d = 2e3 * species.radii(frame)
-    order = np.argsort(-geometry.axial(frame.pos), kind="stable")
-    norm = Normalize(0.0, 2.0)
-    ec = EllipseCollection(
-        d[order],
-        d[order],
-        np.zeros(frame.n),
-        units="xy",
-        offsets=xz[order],
-        offset_transform=ax.transData,
-        array=held_content[order] / content,
+    ec = draw_particles(
+        ax,
+        frame,
+        species,
+        geometry,
+        values=held_content / content,
         cmap="RdBu_r",
-        norm=norm,
-        edgecolors="none",
-        zorder=2,
+        norm=Normalize(0.0, 2.0),
     )
-    ax.add_collection(ec)
     draw_drum(ax, geometry)
     fig.colorbar(ec, ax=ax, shrink=0.8, label="liquid held / starting content $c_0$")
     ax.set_title(f"(a) step {frame.step}", fontsize=10)

@@ -32,7 +32,16 @@ from .particles import ParticleFrame
 from .species import SpeciesSpec
 from .stats import mean_se, t_quantile
 
-__all__ = ["FILM", "BRIDGES", "VALUES", "LiquidFrame", "liquid_frame", "cell_rows", "ensemble_rows"]
+__all__ = [
+    "FILM",
+    "BRIDGES",
+    "VALUES",
+    "LiquidFrame",
+    "liquid_frame",
+    "cell_rows",
+    "ensemble_rows",
+    "series_rows",
+]
 
 FILM = "f_liquidFilm"
 BRIDGES = "f_liquidInBridges"
@@ -147,4 +156,19 @@ def ensemble_rows(members: Sequence[List[Dict]]) -> List[Dict]:
             row[f"{v}_low"] = mean - half
             row[f"{v}_high"] = mean + half
         out.append(row)
+    return out
+
+
+def series_rows(
+    members: Sequence[Dict[int, List[Dict]]], revolutions: Dict[int, float]
+) -> List[Dict]:
+    """The whole bed's cells (ring ``all``) of every step that all members have, over time:
+    members[k][step] = cell_rows of member k at that step; one row per step and species with the
+    ensemble values (ensemble_rows) and the step's revolutions."""
+    steps = sorted(set.intersection(*(set(m) for m in members)))
+    out = []
+    for step in steps:
+        for row in ensemble_rows([m[step] for m in members]):
+            if row["ring"] == "all":
+                out.append({"step": step, "revolutions": revolutions.get(step, math.nan), **row})
     return out

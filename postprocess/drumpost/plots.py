@@ -439,13 +439,17 @@ def liquid_figure(
     geometry: DrumGeometry,
     title: str = "",
     path: Optional[Path] = None,
+    series: Optional[Sequence[Dict]] = None,
     dpi: int = 150,
 ):
     """Where the liquid sits (drumpost.liquid): (a) one frame's particles coloured by the liquid
     they hold over the starting content c_0; (b) per radial ring and species the held and the
-    film content over c_0 (means with their 95 % intervals when ``rows`` are an ensemble's)."""
-    fig = Figure(figsize=(11.0, 4.8))
-    ax, bx = fig.subplots(1, 2, gridspec_kw={"width_ratios": [1.0, 1.15]})
+    film content over c_0 (means with their 95 % intervals when ``rows`` are an ensemble's);
+    (c) with ``series``, the whole bed's held content per species over revolutions."""
+    ncol = 3 if series else 2
+    fig = Figure(figsize=(5.5 * ncol, 4.8))
+    axes = fig.subplots(1, ncol, gridspec_kw={"width_ratios": [1.0, 1.15, 1.15][:ncol]})
+    ax, bx = axes[0], axes[1]
     ec = draw_particles(
         ax,
         frame,
@@ -458,25 +462,16 @@ def liquid_figure(
     draw_drum(ax, geometry)
     fig.colorbar(ec, ax=ax, shrink=0.8, label="liquid held / starting content $c_0$")
     ax.set_title(f"(a) step {frame.step}", fontsize=10)
-    for sp, col in (("small", "#d08c00"), ("large", LARGE_COLOUR)):
+    colours = (("small", "#d08c00"), ("large", LARGE_COLOUR))
+    for sp, col in colours:
         mine = [r for r in rows if r["species"] == sp and r["ring"] != "all"]
         x = np.array([0.5 * (r["r_in/R"] + r["r_out/R"]) for r in mine])
         for key, style, name in (("held_content", "-o", "held"), ("film_content", "--s", "film")):
-            y = np.array([r[key] for r in mine]) / content
-            lo = np.array([r.get(f"{key}_low", np.nan) for r in mine]) / content
-            hi = np.array([r.get(f"{key}_high", np.nan) for r in mine]) / content
+            y, lo, hi = (_column(mine, key + k) / content for k in ("", "_low", "_high"))
             err = np.vstack([y - lo, hi - y])
-            bx.errorbar(
-                x,
-                y,
-                yerr=np.where(np.isfinite(err), err, 0.0),
-                fmt=style,
-                color=col,
-                ms=5,
-                capsize=3,
-                mfc=col if name == "held" else "white",
-                label=f"{sp}, {name}",
-            )
+            bx.errorbar(x, y, yerr=np.where(np.isfinite(err), err, 0.0), fmt=style, color=col,
+                        ms=5, capsize=3, mfc=col if name == "held" else "white",
+                        label=f"{sp}, {name}")  # fmt: skip
     bx.axhline(1.0, color="#888888", ls=":", lw=1.2, label="static film ($c = c_0$)")
     bx.set_xlabel("radial ring centre r / R")
     bx.set_ylabel("content / $c_0$ (mean, 95 % interval)")
@@ -484,9 +479,32 @@ def liquid_figure(
     bx.grid(alpha=0.3)
     bx.legend(frameon=False, fontsize=8, ncol=2)
     bx.set_title("(b) per species and radial ring", fontsize=10)
+    if series:
+        _liquid_series(axes[2], series, content, colours)
     if title:
         fig.suptitle(title, fontsize=11)
     fig.tight_layout()
     if path is not None:
         fig.savefig(path, dpi=dpi)
     return fig
+
+
+def _column(rows: Sequence[Dict], key: str) -> np.ndarray:
+    """A column of rows as floats (NaN where missing)."""
+    return np.array([np.nan if r.get(key) is None else float(r[key]) for r in rows])
+
+
+def _liquid_series(ax, series: Sequence[Dict], content: float, colours) -> None:
+    """(c) of liquid_figure: held content of each species over revolutions, 95 % band."""
+    for sp, col in colours:
+        mine = [r for r in series if r["species"] == sp]
+        x = _column(mine, "revolutions")
+        y, lo, hi = (_column(mine, "held_content" + k) / content for k in ("", "_low", "_high"))
+        ax.plot(x, y, color=col, lw=1.6, label=f"{sp}, held")
+        ax.fill_between(x, lo, hi, color=col, alpha=0.25, lw=0)
+    ax.axhline(1.0, color="#888888", ls=":", lw=1.2)
+    ax.set_xlabel("revolutions")
+    ax.set_ylabel("whole bed: held / $c_0$")
+    ax.grid(alpha=0.3)
+    ax.legend(frameon=False, fontsize=8)
+    ax.set_title("(c) over time", fontsize=10)

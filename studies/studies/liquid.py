@@ -3,8 +3,9 @@
 `drumpost liquid` over the finished wet members of one setting (their last particle frames, with
 the columns f_liquidFilm f_liquidInBridges: vars liquid_migration = 1, dump_liquid = 1): film and
 held liquid over the particle volume per species and radial ring, the ensemble mean with its
-95 % interval (docs/postprocessing.md, "Where the liquid sits"). Kept in
-studies/results/<study>/liquid_<setting>/: liquid.csv, liquid.png, command.txt.
+95 % interval, and the whole bed's per species at every frame (the drift over time;
+docs/postprocessing.md, "Where the liquid sits"). Kept in studies/results/<study>/liquid_<setting>/:
+liquid.csv, liquid_series.csv, liquid.png, command.txt.
 """
 
 from __future__ import annotations
@@ -18,7 +19,7 @@ from drumpost.atomic import write_text_atomic
 from .config import REPO, Setting, Study
 from .findings import finished_runs
 
-KEEP = ("liquid.csv", "liquid.png")
+KEEP = ("liquid.csv", "liquid_series.csv", "liquid.png")
 
 
 def out_dir(results: Path, setting: Setting) -> Path:
@@ -39,7 +40,8 @@ def run(study: Study, setting: Setting, results: Path, runs: Path, rings: int = 
     dest = out_dir(results, setting)
     with tempfile.TemporaryDirectory() as tmp:
         files = {name: Path(tmp) / name for name in KEEP}
-        status = drumpost_main([*argv, "--csv", str(files["liquid.csv"]), "--plot",
+        status = drumpost_main([*argv, "--csv", str(files["liquid.csv"]), "--series",
+                                str(files["liquid_series.csv"]), "--plot",
                                 str(files["liquid.png"])])  # fmt: skip
         if status != 0:
             raise ValueError(f"drumpost liquid: exit status {status} (its message above)")

@@ -10,7 +10,7 @@ from scipy import stats
 
 from drumpost.errors import MissingColumnError, OptionError
 from drumpost.geometry import DrumGeometry
-from drumpost.liquid import BRIDGES, FILM, cell_rows, ensemble_rows, liquid_frame
+from drumpost.liquid import BRIDGES, FILM, cell_rows, ensemble_rows, liquid_frame, series_rows
 from drumpost.particles import ParticleFrame
 from drumpost.species import SpeciesSpec
 
@@ -149,3 +149,31 @@ def test_a_dump_without_films_and_bad_input_are_refused():
         liquid_frame(negative, SpeciesSpec(), GEO, 5)
     with pytest.raises(OptionError, match="--rings must be >= 1"):
         liquid_frame(frame(pos, [0.001, 0.002], [0.0, 0.0], [0.0, 0.0]), SpeciesSpec(), GEO, 0)
+
+
+def test_the_series_follows_the_whole_bed_at_the_steps_every_member_has():
+    # member A at steps 0 and 10, member B at 0, 10 and 20: the series has steps 0 and 10, one row
+    # per species, each the mean of the members' whole-bed content at that step
+    rng = np.random.default_rng(6)
+    pos, radius = random_bed(rng)
+    vol = volume(radius)
+
+    def rows(f):
+        return cell_rows(
+            liquid_frame(frame(pos, radius, f * C0 * vol, 0 * vol), SpeciesSpec(), GEO, 5)
+        )
+
+    a = {0: rows(1.0), 10: rows(0.8)}
+    b = {0: rows(1.0), 10: rows(0.6), 20: rows(0.5)}
+    out = series_rows([a, b], {0: 0.0, 10: 0.5, 20: 1.0})
+    assert [(r["step"], r["species"]) for r in out] == [
+        (0, "small"),
+        (0, "large"),
+        (0, "both"),
+        (10, "small"),
+        (10, "large"),
+        (10, "both"),
+    ]
+    assert out[3]["revolutions"] == 0.5
+    assert out[3]["held_content"] == pytest.approx(0.7 * C0, rel=1e-13)
+    assert out[3]["members"] == 2

@@ -57,7 +57,8 @@ def test_the_ensemble_of_the_finished_members_is_kept_with_its_command(tmp_path:
     argv += ["--results", str(tmp_path / "results"), "liquid", "mig"]
     assert studies_main(argv) == 0
     out = tmp_path / "results" / "mig" / "liquid_f0.2_k1"
-    assert {p.name for p in out.iterdir()} == {"liquid.csv", "liquid.png", "command.txt"}
+    kept = {p.name for p in out.iterdir()}
+    assert kept == {"liquid.csv", "liquid_series.csv", "liquid.png", "command.txt"}
     command = (out / "command.txt").read_text()
     assert command.startswith("drumpost liquid ") and command.count("wet_f0.2_k1_s") == 3
     rows = {(r["species"], r["ring"]): r for r in csv.DictReader((out / "liquid.csv").open())}
@@ -69,6 +70,11 @@ def test_the_ensemble_of_the_finished_members_is_kept_with_its_command(tmp_path:
     assert float(both["held_content_high"]) == pytest.approx(values.mean() + half, rel=1e-6)
     assert float(both["film_content"]) == pytest.approx(0.6 * values.mean(), rel=1e-6)
     assert "liquid of mig f0.2_k1" in capsys.readouterr().out
+    series = list(csv.DictReader((out / "liquid_series.csv").open()))
+    assert [(r["step"], r["species"]) for r in series] == [
+        ("0", s) for s in ("small", "large", "both")
+    ]
+    assert float(series[0]["held_content"]) == pytest.approx(values.mean(), rel=1e-6)
 
 
 def test_a_study_without_wet_members_is_refused(tmp_path: Path, capsys):

@@ -32,6 +32,12 @@ def add_args(p: argparse.ArgumentParser) -> None:
         help="starting liquid content c_0 (default: run.params liquid_content)",
     )
     p.add_argument("--csv", help="CSV of the cells")
+    p.add_argument(
+        "--series",
+        metavar="CSV",
+        help="CSV of the whole bed's cells per species at every frame all runs share (the "
+        "liquid's drift over time); the picture then shows it too",
+    )
     p.add_argument("--plot", help="PNG: the first run's frame and the ring profiles")
     c.add_common(p)
 
@@ -62,15 +68,30 @@ def _print(rows: List[dict], content: float) -> None:
         )
 
 
+def _every_frame(run, species, ctx, rings: int, revs: dict) -> dict:
+    """cell_rows of every particle frame of the run by step; revs[step] = its revolutions."""
+    from ..liquid import cell_rows, liquid_frame
+    from ..particles import iter_particle_frames
+
+    out = {}
+    for fr in iter_particle_frames(run.particles):
+        out[fr.step] = cell_rows(liquid_frame(fr, species, ctx.geometry, rings))
+        t = ctx.time_axis.time(fr.step, fr.time)
+        revs.setdefault(fr.step, ctx.time_axis.revolutions(fr.step, t))
+    return out
+
+
 def run(a) -> int:
     from ..frames import pick_frame
-    from ..liquid import VALUES, cell_rows, ensemble_rows, liquid_frame
+    from ..liquid import VALUES, cell_rows, ensemble_rows, liquid_frame, series_rows
 
-    check_all_writable([a.csv, a.plot], a.force)
+    check_all_writable([a.csv, a.plot, a.series], a.force)
     runs = c.expand(a.runs, HINT)
     content = _content(a, runs)
     sp = c.species(a)
     members: List[List[dict]] = []
+    over_time: List[dict] = []
+    revs: dict = {}
     first: Optional[tuple] = None
     for r in runs:
         ctx = c.context(a, r)
@@ -78,16 +99,22 @@ def run(a) -> int:
         lf = liquid_frame(fr, sp, ctx.geometry, a.rings)
         members.append(cell_rows(lf))
         first = first or (fr, lf, ctx.geometry)
+        if a.series:
+            over_time.append(_every_frame(r, sp, ctx, a.rings, revs))
     rows = ensemble_rows(members)
+    series = series_rows(over_time, revs) if a.series else None
     _print(rows, content)
+    cols = ["species", "ring", "r_in/R", "r_out/R", "members", "particles"]
+    cols += [f"{v}{s}" for v in VALUES for s in ("", "_low", "_high")]
     if a.csv:
-        cols = ["species", "ring", "r_in/R", "r_out/R", "members", "particles"]
-        cols += [f"{v}{s}" for v in VALUES for s in ("", "_low", "_high")]
         write_csv(a.csv, [{**r, "c_0": content} for r in rows], [*cols, "c_0"], force=True)
+    if a.series:
+        out = [{**r, "c_0": content} for r in series]
+        write_csv(a.series, out, ["step", "revolutions", *cols, "c_0"], force=True)
     if a.plot:
         from ..plots import liquid_figure
 
         fr, lf, geo = first
         title = f"{len(runs)} run{'s' if len(runs) > 1 else ''}, c_0 = {content:g}"
-        liquid_figure(fr, lf.held_content, rows, content, sp, geo, title, Path(a.plot))
+        liquid_figure(fr, lf.held_content, rows, content, sp, geo, title, Path(a.plot), series)
     return 0

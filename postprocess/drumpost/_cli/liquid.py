@@ -16,7 +16,7 @@ DESCRIPTION = (
     "Film and held liquid (film + half of each bridge) over the particle volume, per species and "
     "per radial ring of the drum, from the dump columns f_liquidFilm f_liquidInBridges (-var "
     "liquid_migration 1 -var dump_liquid 1); several runs: an ensemble (mean over the members, "
-    "95 %% interval). Rule in docs/postprocessing.md."
+    "95 % interval). Rule in docs/postprocessing.md."
 )
 HINT = "a run of the wet case with -var liquid_migration 1 -var dump_liquid 1"
 

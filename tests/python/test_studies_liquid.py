@@ -82,3 +82,18 @@ def test_a_study_without_wet_members_is_refused(tmp_path: Path, capsys):
     argv = ["--config", str(tmp_path / "studies.toml"), "--runs", str(tmp_path / "runs")]
     assert studies_main([*argv, "--results", str(tmp_path / "results"), "liquid", "mig"]) == 2
     assert "no wet case" in capsys.readouterr().err
+
+
+def test_drumpost_liquid_needs_the_starting_content(tmp_path: Path, capsys):
+    # a run folder whose run.params has no liquid_content: refused, naming --content; with it
+    # given the same folder is read
+    from drumpost._cli import main as drumpost_main
+
+    run = tmp_path / "run"
+    _member(run, 1.0, 3)
+    (run / "run.params").write_text("D 0.06\n")
+    assert drumpost_main(["liquid", str(run), "--no-progress"]) == 2
+    assert "no liquid_content in its run.params: pass --content" in capsys.readouterr().err
+    assert drumpost_main(["liquid", str(run), "--no-progress", "--content", "0.3"]) == 2
+    assert "--content must be in (0, 0.2], got 0.3" in capsys.readouterr().err
+    assert drumpost_main(["liquid", str(run), "--no-progress", "--content", str(C0)]) == 0

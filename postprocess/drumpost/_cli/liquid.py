@@ -68,13 +68,15 @@ def _print(rows: List[dict], content: float) -> None:
         )
 
 
-def _every_frame(run, species, ctx, rings: int, revs: dict) -> dict:
+def _every_frame(run, species, ctx, rings: int, revs: dict, progress: bool) -> dict:
     """cell_rows of every particle frame of the run by step; revs[step] = its revolutions."""
-    from ..liquid import cell_rows, liquid_frame
-    from ..particles import iter_particle_frames
+    from ..liquid import BRIDGES, FILM, cell_rows, liquid_frame
+    from ..particles import GEOMETRY_COLUMNS
+    from ..progress import frames_with_progress
 
     out = {}
-    for fr in iter_particle_frames(run.particles):
+    cols = (*GEOMETRY_COLUMNS, FILM, BRIDGES)
+    for _, fr in frames_with_progress(run.particles, f"liquid {run.label}", progress, cols):
         out[fr.step] = cell_rows(liquid_frame(fr, species, ctx.geometry, rings))
         t = ctx.time_axis.time(fr.step, fr.time)
         revs.setdefault(fr.step, ctx.time_axis.revolutions(fr.step, t))
@@ -100,7 +102,7 @@ def run(a) -> int:
         members.append(cell_rows(lf))
         first = first or (fr, lf, ctx.geometry)
         if a.series:
-            over_time.append(_every_frame(r, sp, ctx, a.rings, revs))
+            over_time.append(_every_frame(r, sp, ctx, a.rings, revs, not a.no_progress))
     rows = ensemble_rows(members)
     series = series_rows(over_time, revs) if a.series else None
     _print(rows, content)

@@ -206,6 +206,18 @@ WETDEM_HOT_INLINE void touching_elements(Model &cm, Data &c,
   cm.tangential_model().contact(c, fi, fj);
 }
 
+// Not touching, inside the interaction range (pair or wall): the elements' close functions in
+// the order of LIGGGHTS' surfacesClose.
+template<bool kWet, class Model, class Data>
+WETDEM_HOT_INLINE void close_elements(Model &cm, Data &c, LIGGGHTS::ContactModels::ForceData &fi,
+                                      LIGGGHTS::ContactModels::ForceData &fj)
+{
+  cm.normal_model().close(c);
+  CohesionStep<kWet>::close(cm.cohesion_model(), c, fi, fj);
+  cm.tangential_model().close(c);
+  cm.rolling_model().close(c);
+}
+
 }  // namespace wetdem_liggghts
 
 namespace wetpack {
@@ -589,10 +601,7 @@ private:
   static void close(Model &cm, wetdem_liggghts::LeanContact &c,
                     LIGGGHTS::ContactModels::ForceData &fi, LIGGGHTS::ContactModels::ForceData &fj)
   {
-    cm.normal_model().close(c);
-    wetdem_liggghts::CohesionStep<kWet>::close(cm.cohesion_model(), c, fi, fj);
-    cm.tangential_model().close(c);
-    cm.rolling_model().close(c);
+    wetdem_liggghts::close_elements<kWet>(cm, c, fi, fj);
   }
 };
 
@@ -689,10 +698,7 @@ struct FastWallContact<LIGGGHTS::ContactModels::ContactModel<LIGGGHTS::ContactMo
       sidata.has_force_update = true;
     } else {
       sidata.has_force_update = false;
-      cm.normal_model().close(sidata);
-      wetdem_liggghts::CohesionStep<kWet>::close(cm.cohesion_model(), sidata, fi, fj);
-      cm.tangential_model().close(sidata);
-      cm.rolling_model().close(sidata);
+      wetdem_liggghts::close_elements<kWet>(cm, sidata, fi, fj);
     }
     if (sidata.has_force_update)
       wetdem_liggghts::add_force_torque(atom->f[ip], atom->torque[ip], fi);
@@ -773,10 +779,7 @@ private:
       } else {
         c.deltan = overlap;
         c.has_force_update = false;
-        cm.normal_model().close(c);
-        wetdem_liggghts::CohesionStep<kWet>::close(cm.cohesion_model(), c, fi, fj);
-        cm.tangential_model().close(c);
-        cm.rolling_model().close(c);
+        wetdem_liggghts::close_elements<kWet>(cm, c, fi, fj);
         if (c.has_force_update) wetdem_liggghts::add_force_torque(f[ip], torque[ip], fi);
       }
     }

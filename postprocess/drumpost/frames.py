@@ -40,17 +40,20 @@ def load_particle_frames(paths: Sequence[Path], steps: Sequence[int]) -> Dict[in
 
 
 def pick_frame(paths: Sequence[Path], step: Optional[int]) -> ParticleFrame:
-    """The frame with ``step``, or the last frame when ``step`` is None."""
-    last = None
-    for fr in iter_particle_frames(paths):
-        if step is not None and fr.step == step:
-            return fr
-        last = fr
+    """The frame with ``step``, or the last frame when ``step`` is None (read from the last file
+    that holds a complete frame: the files are in step order)."""
     if step is not None:
+        for fr in iter_particle_frames(paths):
+            if fr.step == step:
+                return fr
         raise DrumpostError(f"no frame with step {step} in the given dumps")
-    if last is None:
-        raise DrumpostError("the given dumps hold no frame")
-    return last
+    for p in reversed(list(paths)):
+        last = None
+        for fr in iter_particle_frames([p]):
+            last = fr
+        if last is not None:
+            return last
+    raise DrumpostError("the given dumps hold no frame")
 
 
 def first_frame(paths: Sequence[Path]) -> Optional[ParticleFrame]:

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import math
 from pathlib import Path
 from typing import List, Optional
 
@@ -60,7 +61,7 @@ def _print(rows: List[dict], content: float) -> None:
     print(f"{'species':8} {'ring':>4} {'r/R':>9} {'particles':>9}  held/c0 (95 %)        film/c0")
     for r in rows:
         lo, hi = r["held_content_low"] / content, r["held_content_high"] / content
-        ci = f"[{lo:.3f}, {hi:.3f}]" if hi == hi else "(one run)"
+        ci = f"[{lo:.3f}, {hi:.3f}]" if math.isfinite(hi) else "(one run)"
         print(
             f"{r['species']:8} {r['ring']:>4} {r['r_in/R']:4.2f}-{r['r_out/R']:4.2f} "
             f"{r['particles']:9.1f}  {r['held_content'] / content:6.3f} {ci:16} "
